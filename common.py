@@ -1,0 +1,101 @@
+"""Helpers shared by the project's scripts: atomic files, CSV logs, plots, flag checks.
+
+Every file a script produces goes through `atomic_path`, so an interrupted run never leaves
+a half-written model, log or figure behind: the data goes to a temporary file beside the
+target, and the target is replaced in one rename.
+"""
+import argparse
+import contextlib
+import csv
+import os
+import sys
+import tempfile
+import warnings
+
+import matplotlib
+
+matplotlib.use("Agg")  # never open a window: the scripts run on headless machines too
+import matplotlib.pyplot as plt  # noqa: E402
+
+# The handout pins CartPole-v0; gymnasium's nudge towards v1 would only add noise to every run.
+warnings.filterwarnings("ignore", message=r".*CartPole-v0 is out of date")
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path beside `path`; on success rename it onto `path`."""
+    path = os.fspath(path)
+    folder = os.path.dirname(path) or "."
+    os.makedirs(folder, exist_ok=True)
+    stem, ext = os.path.splitext(os.path.basename(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=ext, dir=folder)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def write_csv(path, rows):
+    """Write a list of dicts (all with the same keys) as a CSV file, atomically."""
+    if not rows:
+        raise ValueError(f"write_csv: no rows to write to {path}")
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def read_csv(path):
+    """Read a CSV written by `write_csv`; numbers come back as floats."""
+    with open(path, newline="") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def save_figure(fig, path):
+    """Save a matplotlib figure atomically and close it."""
+    ext = os.path.splitext(path)[1].lstrip(".") or "png"
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=ext, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
+    """One learning curve, with the handout's target as a dashed line."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(range(len(y)) if x is None else x, y, marker="o" if len(y) <= 50 else None)
+    if target is not None:
+        ax.axhline(target, color="gray", linestyle="--", label=f"target {target:g}")
+        ax.legend(loc="lower right")
+    ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    ax.grid(alpha=0.3)
+    save_figure(fig, path)
+
+
+def fail(message, code=2):
+    """End a script with a one-line error instead of a traceback."""
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def _checked(kind, name, predicate):
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a valid {kind.__name__}") from None
+        if not predicate(value):
+            raise argparse.ArgumentTypeError(f"{text!r} must be {name}")
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
+
+
+positive_int = _checked(int, "a positive integer", lambda v: v > 0)
+nonnegative_int = _checked(int, "a non-negative integer", lambda v: v >= 0)
+positive_float = _checked(float, "a positive number", lambda v: v > 0)
+nonnegative_float = _checked(float, "a non-negative number", lambda v: v >= 0)
+unit_float = _checked(float, "a number in [0, 1]", lambda v: 0 <= v <= 1)

@@ -1,0 +1,498 @@
+"""Proximal Policy Optimization with an actor-critic, GAE and the clipped loss (handout Section 2).
+
+Train with an env's block of hyperparameters.yaml, evaluate a saved model, or record a GIF:
+
+    python ppo.py --env LunarLander-v2              # train, save learned_policy/LunarLander-v2/
+    python ppo.py --env LunarLander-v2 --lr 1e-3    # any flag overrides one value of the block
+    python ppo.py --env LunarLander-v2 --eval       # 100 fresh episodes, PASS/FAIL vs the target
+
+The training loop reads top to bottom: collect num_steps x num_envs transitions -> bootstrap
+the last state -> GAE -> flatten -> update_epochs passes over shuffled minibatches.
+"""
+import argparse
+import collections
+import inspect
+import os
+import random
+import sys
+import time
+
+import gymnasium as gym
+import numpy as np
+import torch
+import torch.nn as nn
+import yaml
+from tqdm import tqdm
+
+from common import atomic_path, fail, plot_curve, write_csv
+from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
+
+# The handout's targets: mean total reward over 100 consecutive evaluation episodes.
+TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
+DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
+RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
+
+
+def compute_gae_returns(rewards, values, dones, gamma, gae_lambda):
+    """Generalized Advantage Estimation, then returns = advantages + values.
+
+    | argument | shape                   | meaning                                          |
+    |----------|-------------------------|--------------------------------------------------|
+    | rewards  | (num_steps, num_envs)   | r_t                                              |
+    | values   | (num_steps+1, num_envs) | V(s_t); the last row is the bootstrap V(s_T)     |
+    | dones    | (num_steps, num_envs)   | 1 if the episode ended after step t, else 0      |
+
+    delta_t = r_t + gamma V(s_{t+1}) (1 - done_t) - V(s_t)
+    A_t     = delta_t + gamma lambda (1 - done_t) A_{t+1}
+    R_t     = A_t + V(s_t)
+
+    Returns (advantages, returns), both (num_steps, num_envs) torch tensors.
+    """
+    num_steps = rewards.shape[0]
+    if values.shape[0] != num_steps + 1 or dones.shape != rewards.shape:
+        raise ValueError(f"compute_gae_returns: rewards {tuple(rewards.shape)} and dones "
+                         f"{tuple(dones.shape)} need values of {num_steps + 1} rows, got {tuple(values.shape)}")
+    not_done = 1.0 - dones.to(values.dtype)
+    advantages = torch.zeros_like(values[:-1])
+    next_advantage = torch.zeros_like(values[0])
+    for t in reversed(range(num_steps)):
+        delta = rewards[t] + gamma * values[t + 1] * not_done[t] - values[t]
+        next_advantage = delta + gamma * gae_lambda * not_done[t] * next_advantage
+        advantages[t] = next_advantage
+    return advantages, advantages + values[:-1]
+
+
+def ppo_loss_terms(agent, states, actions, advantages, logprobs, returns,
+                   clip_ratio=0.2, ent_coef=0.01, vf_coef=0.5):
+    """The loss of `ppo_loss` and the diagnostics the trainer logs, from one forward pass."""
+    _, new_logprobs, entropy, new_values = agent.action_value(states, actions)
+    log_ratio = new_logprobs - logprobs
+    ratio = log_ratio.exp()
+    policy_loss = -torch.min(ratio * advantages,
+                             torch.clamp(ratio, 1 - clip_ratio, 1 + clip_ratio) * advantages).mean()
+    value_loss = ((new_values - returns) ** 2).mean()
+    entropy_bonus = entropy.mean()
+    loss = policy_loss + vf_coef * value_loss - ent_coef * entropy_bonus
+    with torch.no_grad():
+        # Low-variance estimator of KL(old || new): E[(r - 1) - log r] (Schulman, "Approximating KL").
+        approx_kl = ((ratio - 1) - log_ratio).mean()
+        clip_fraction = ((ratio - 1).abs() > clip_ratio).float().mean()
+    return {"loss": loss, "policy_loss": policy_loss, "value_loss": value_loss,
+            "entropy": entropy_bonus, "approx_kl": approx_kl, "clip_fraction": clip_fraction}
+
+
+def ppo_loss(agent, states, actions, advantages, logprobs, returns,
+             clip_ratio=0.2, ent_coef=0.01, vf_coef=0.5) -> torch.Tensor:
+    """L = L_CLIP + vf_coef * L_VF - ent_coef * L_S, a scalar tensor (handout Section 2.4).
+
+    L_CLIP = -mean(min(r A, clip(r, 1 - eps, 1 + eps) A)) with r = exp(log pi - log pi_old),
+    L_VF = mean((V(s) - R)^2), L_S = mean entropy. `advantages` are used as given.
+    Batched inputs: states (B, state_dim), actions (B,) or (B, action_dim), the rest (B,).
+    """
+    return ppo_loss_terms(agent, states, actions, advantages, logprobs, returns,
+                          clip_ratio, ent_coef, vf_coef)["loss"]
+
+
+def make_env(env_id, **kwargs):
+    """A thunk that builds one env, for gym.vector.SyncVectorEnv."""
+    def env_fn():
+        env = gym.make(env_id, **kwargs)
+        if isinstance(env.action_space, gym.spaces.Box):
+            # The env gets a clipped action while the buffer keeps the raw Gaussian sample.
+            env = gym.wrappers.ClipAction(env)
+        return env
+    return env_fn
+
+
+def check_env_id(env_id):
+    """Raise ValueError with a helpful message for an env id gymnasium does not know."""
+    if env_id not in gym.registry:
+        known = ", ".join(sorted(TARGETS))
+        raise ValueError(f"unknown env id {env_id!r}; this project trains {known}")
+
+
+def make_policy(env, hidden_sizes=(64, 64), obs_norm=False, init_log_std=0.0):
+    """The actor-critic that fits the (single) observation and action spaces of `env`."""
+    obs_space = getattr(env, "single_observation_space", env.observation_space)
+    act_space = getattr(env, "single_action_space", env.action_space)
+    state_dim = obs_space.shape[0]
+    if isinstance(act_space, gym.spaces.Discrete):
+        return ActorCritic(state_dim, int(act_space.n), hidden_sizes, obs_norm)
+    return ContinuousActorCritic(state_dim, act_space.shape[0], hidden_sizes, obs_norm,
+                                 init_log_std, act_space.low, act_space.high)
+
+
+def explained_variance(predicted, target):
+    """1 - Var(target - predicted) / Var(target); 1 is perfect, 0 is no better than a constant."""
+    var_target = target.var()
+    return float("nan") if var_target == 0 else float(1 - (target - predicted).var() / var_target)
+
+
+def train(
+    env_id="CartPole-v0",
+    epochs=500,
+    num_envs=4,
+    gamma=0.99,
+    gae_lambda=0.9,
+    lr=3e-4,
+    num_steps=128,
+    minibatch_size=32,
+    clip_ratio=0.2,
+    ent_coef=0.01,
+    vf_coef=0.5,
+    update_epochs=3,
+    seed=42,
+    checkpoint=False,
+    max_grad_norm=0.5,
+    hidden_sizes=(64, 64),
+    anneal_lr=False,
+    norm_adv=True,
+    obs_norm=False,
+    reward_scale=False,
+    init_log_std=0.0,
+    target_kl=None,
+    num_threads=1,
+    save_dir="learned_policy",
+    progress=True,
+    callback=None,
+):
+    """Train PPO on `env_id` and return the policy (in eval mode: statistics frozen).
+
+    `epochs` is the number of training iterations; each collects num_steps x num_envs
+    transitions and makes update_epochs passes over them in minibatches of minibatch_size.
+    Beyond the handout's arguments:
+      hidden_sizes   widths of the actor's and the critic's hidden layers
+      anneal_lr      decay the learning rate linearly to 0 over the iterations
+      norm_adv       normalise advantages to mean 0, std 1 in each minibatch
+      obs_norm       normalise observations by running statistics kept inside the model
+      reward_scale   divide rewards by the running std of the discounted return
+      init_log_std   initial log standard deviation of a Gaussian policy
+      target_kl      stop an iteration's epochs early once approx-KL exceeds it
+      num_threads    torch CPU threads; 1 is fastest for these small networks on 2 cores,
+                     where a second thread only competes with the simulator
+      save_dir       where learned_policy/<env_id>/ goes (None: save nothing)
+      callback       called with each iteration's metrics dict (tune.py prunes with it)
+    With save_dir set, writes <save_dir>/<env_id>/model.pt, metrics.csv, learning_curve.png.
+    """
+    check_env_id(env_id)
+    batch_size = num_steps * num_envs
+    if min(epochs, num_envs, num_steps, minibatch_size, update_epochs) < 1:
+        raise ValueError("epochs, num_envs, num_steps, minibatch_size and update_epochs must be >= 1")
+    if minibatch_size > batch_size:
+        raise ValueError(f"minibatch_size {minibatch_size} exceeds num_steps x num_envs = {batch_size}")
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+    torch.set_num_threads(num_threads)
+
+    envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
+    policy = make_policy(envs, tuple(hidden_sizes), obs_norm, init_log_std)
+    optimizer = torch.optim.Adam(policy.parameters(), lr=lr, eps=1e-5)
+    return_scaler = RunningMeanStd() if reward_scale else None
+
+    obs_shape, act_shape = envs.single_observation_space.shape, envs.single_action_space.shape
+    discrete = isinstance(envs.single_action_space, gym.spaces.Discrete)
+    states = torch.zeros((num_steps, num_envs) + obs_shape)
+    actions = torch.zeros((num_steps, num_envs) + act_shape, dtype=torch.long if discrete else torch.float32)
+    logprobs = torch.zeros((num_steps, num_envs))
+    rewards = torch.zeros((num_steps, num_envs))
+    dones = torch.zeros((num_steps, num_envs))
+    values = torch.zeros((num_steps + 1, num_envs))
+
+    next_obs, _ = envs.reset(seed=seed)
+    episode_return = np.zeros(num_envs)
+    discounted_return = np.zeros(num_envs)  # what reward_scale divides by the std of
+    recent_returns = collections.deque(maxlen=100)
+    episodes_done, env_steps, start = 0, 0, time.perf_counter()
+    history = []
+
+    bar = tqdm(range(1, epochs + 1), desc=env_id, disable=not progress, leave=False)
+    for iteration in bar:
+        iteration_start = time.perf_counter()
+        if anneal_lr:
+            optimizer.param_groups[0]["lr"] = lr * (1 - (iteration - 1) / epochs)
+
+        # 1. Collect num_steps x num_envs transitions with the current policy.
+        policy.train()
+        for step in range(num_steps):
+            obs = torch.as_tensor(next_obs, dtype=torch.float32)
+            with torch.no_grad():
+                action, logprob, _, value = policy.action_value(obs)
+            states[step], actions[step], logprobs[step], values[step] = obs, action, logprob, value
+
+            next_obs, reward, terminated, truncated, info = envs.step(action.numpy())
+            episode_return += reward
+            done = terminated | truncated
+            for i in np.flatnonzero(done):
+                recent_returns.append(episode_return[i])
+            episodes_done += int(done.sum())
+            episode_return[done] = 0.0
+
+            if return_scaler is not None:
+                discounted_return = discounted_return * gamma + reward
+                return_scaler.update(discounted_return[:, None])
+                reward = reward / np.sqrt(return_scaler.var.item() + 1e-8)
+                discounted_return[done] = 0.0
+            # A time-limit truncation is not a terminal state: the return goes on past the cut,
+            # so bootstrap with the value of the true final observation (autoreset replaced it).
+            truncated_only = truncated & ~terminated
+            if truncated_only.any():
+                final_obs = np.stack(info["final_observation"][truncated_only])
+                with torch.no_grad():
+                    final_values = policy.value(torch.as_tensor(final_obs, dtype=torch.float32))
+                reward = reward.astype(np.float64)
+                reward[truncated_only] += gamma * final_values.numpy()
+            rewards[step] = torch.as_tensor(reward)
+            dones[step] = torch.as_tensor(done)
+        env_steps += batch_size
+
+        # 2. Bootstrap the last state, then GAE.
+        with torch.no_grad():
+            values[num_steps] = policy.value(torch.as_tensor(next_obs, dtype=torch.float32))
+        advantages, returns = compute_gae_returns(rewards, values, dones, gamma, gae_lambda)
+
+        # 3. Flatten and optimise: update_epochs passes over shuffled minibatches.
+        b_states = states.reshape((batch_size,) + obs_shape)
+        b_actions = actions.reshape((batch_size,) + act_shape)
+        b_logprobs, b_advantages = logprobs.reshape(-1), advantages.reshape(-1)
+        b_returns, b_values = returns.reshape(-1), values[:-1].reshape(-1)
+        stats = collections.defaultdict(list)
+        for _ in range(update_epochs):
+            order = torch.randperm(batch_size)
+            for begin in range(0, batch_size, minibatch_size):
+                idx = order[begin:begin + minibatch_size]
+                mb_advantages = b_advantages[idx]
+                if norm_adv and len(idx) > 1:
+                    mb_advantages = (mb_advantages - mb_advantages.mean()) / (mb_advantages.std() + 1e-8)
+                terms = ppo_loss_terms(policy, b_states[idx], b_actions[idx], mb_advantages,
+                                       b_logprobs[idx], b_returns[idx], clip_ratio, ent_coef, vf_coef)
+                optimizer.zero_grad()
+                terms["loss"].backward()
+                nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
+                optimizer.step()
+                for name, term in terms.items():
+                    stats[name].append(term.item())
+            if target_kl is not None and np.mean(stats["approx_kl"][-(batch_size // minibatch_size):]) > target_kl:
+                break
+        # Statistics change between iterations only, so stored log-probs match the update's.
+        policy.update_obs_norm(b_states)
+
+        now = time.perf_counter()
+        metrics = {
+            "iteration": iteration,
+            "env_steps": env_steps,
+            "episodes": episodes_done,
+            "mean_return": float(np.mean(recent_returns)) if recent_returns else float("nan"),
+            "steps_per_s": batch_size / (now - iteration_start),
+            "wall_s": now - start,
+            "lr": optimizer.param_groups[0]["lr"],
+            **{name: float(np.mean(vals)) for name, vals in stats.items() if name != "loss"},
+            "explained_variance": explained_variance(b_values, b_returns),
+        }
+        history.append(metrics)
+        bar.set_postfix(mean_return=f"{metrics['mean_return']:.1f}", steps_s=f"{metrics['steps_per_s']:.0f}")
+        if callback is not None:
+            callback(metrics)
+        if checkpoint and save_dir is not None and iteration % 10 == 0:
+            save_model(policy, os.path.join(save_dir, env_id, f"model_{iteration}.pt"))
+    envs.close()
+
+    policy.eval()
+    policy.history = history
+    if save_dir is not None:
+        save_run(policy, history, os.path.join(save_dir, env_id), env_id)
+    return policy
+
+
+def save_model(policy, path):
+    """torch.save the whole module (eval mode) to a temporary file, then rename it."""
+    mode = policy.training
+    policy.eval()
+    history = policy.__dict__.pop("history", None)  # the log goes to the CSV, not the model
+    with atomic_path(path) as tmp:
+        torch.save(policy, tmp)
+    if history is not None:
+        policy.history = history
+    policy.train(mode)
+
+
+def save_run(policy, history, folder, env_id):
+    """model.pt, metrics.csv and learning_curve.png of one training run."""
+    save_model(policy, os.path.join(folder, "model.pt"))
+    write_csv(os.path.join(folder, "metrics.csv"), history)
+    plot_curve([m["mean_return"] for m in history], os.path.join(folder, "learning_curve.png"),
+               title=f"PPO on {env_id}", xlabel="training iteration",
+               ylabel="mean return (last 100 episodes)", target=TARGETS.get(env_id))
+
+
+def episode_returns(model, env, num_ep=100):
+    """Total reward of each of num_ep episodes of `model` on `env`, reset with seeds from np.random."""
+    totals = []
+    for _ in range(num_ep):
+        obs, _ = env.reset(seed=np.random.randint(2**30))
+        done, total = False, 0.0
+        while not done:
+            with torch.no_grad():
+                action, _, _, _ = model.action_value(torch.as_tensor(obs, dtype=torch.float32))
+            obs, reward, terminated, truncated, _ = env.step(action.numpy())
+            total += reward
+            done = terminated or truncated
+        totals.append(total)
+    return np.array(totals)
+
+
+def val(model, env, num_ep=100):
+    """Average total reward of `model` over num_ep episodes of `env`."""
+    return float(episode_returns(model, env, num_ep).mean())
+
+
+def load_model(path):
+    """Load a model saved by `train`; a missing or unreadable file raises ValueError."""
+    if not os.path.isfile(path):
+        raise ValueError(f"no model at {path}")
+    try:
+        model = torch.load(path)
+    except Exception as exc:  # a truncated or foreign file: say which, not a traceback
+        raise ValueError(f"cannot load {path}: {exc.__class__.__name__}: {str(exc).splitlines()[0]}") from None
+    model.eval()
+    return model
+
+
+# --- hyperparameters.yaml and the command line ------------------------------------------------
+
+def _bool(text):
+    if text.lower() in ("1", "true", "yes", "on"):
+        return True
+    if text.lower() in ("0", "false", "no", "off"):
+        return False
+    raise argparse.ArgumentTypeError(f"{text!r} is not true/false")
+
+
+def _optional_float(text):
+    return None if text.lower() == "none" else float(text)
+
+
+def _int_tuple(text):
+    return tuple(int(part) for part in text.split(","))
+
+
+# Flags that override one value of the yaml block: (type, help).
+HYPERPARAMETERS = {
+    "epochs": (int, "training iterations (each collects num_steps x num_envs steps)"),
+    "num_envs": (int, "environments stepped in lockstep by the SyncVectorEnv"),
+    "gamma": (float, "discount factor"),
+    "gae_lambda": (float, "GAE lambda"),
+    "lr": (float, "Adam learning rate"),
+    "num_steps": (int, "steps per env per iteration"),
+    "minibatch_size": (int, "transitions per gradient step"),
+    "clip_ratio": (float, "PPO clip range epsilon"),
+    "ent_coef": (float, "entropy coefficient c2"),
+    "vf_coef": (float, "value-loss coefficient c1"),
+    "update_epochs": (int, "passes over each batch"),
+    "seed": (int, "seed of python, numpy, torch and the envs"),
+    "checkpoint": (_bool, "also save model_<iteration>.pt every 10 iterations (true/false)"),
+    "max_grad_norm": (float, "gradient-norm clip"),
+    "hidden_sizes": (_int_tuple, "hidden layer widths, comma separated, e.g. 64,64"),
+    "anneal_lr": (_bool, "decay the learning rate linearly to 0 (true/false)"),
+    "norm_adv": (_bool, "normalise advantages per minibatch (true/false)"),
+    "obs_norm": (_bool, "running observation normalisation inside the model (true/false)"),
+    "reward_scale": (_bool, "scale rewards by the running std of the return (true/false)"),
+    "init_log_std": (float, "initial log-std of a Gaussian policy"),
+    "target_kl": (_optional_float, "early-stop an iteration's epochs above this approx-KL (or none)"),
+}
+assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
+
+
+def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
+    """The `train` keyword arguments of env_id's block; ValueError with advice if unusable."""
+    try:
+        with open(path) as f:
+            config = yaml.safe_load(f)
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        where = getattr(exc, "problem_mark", None)
+        line = f" at line {where.line + 1}" if where else ""
+        raise ValueError(f"{path} is not valid YAML{line}; fix the file or pass --config") from None
+    if not isinstance(config, dict) or not isinstance(config.get(env_id), dict):
+        blocks = sorted(k for k in (config or {}) if k != RESULTS_KEY) if isinstance(config, dict) else []
+        raise ValueError(f"{path} has no block for {env_id} (it has: {', '.join(blocks) or 'none'}); "
+                         f"add one or pass --config")
+    block = dict(config[env_id])
+    unknown = sorted(set(block) - set(HYPERPARAMETERS))
+    if unknown:
+        raise ValueError(f"{path}, block {env_id}: unknown hyperparameter(s) {', '.join(unknown)}; "
+                         f"known: {', '.join(HYPERPARAMETERS)}")
+    return block
+
+
+def evaluation_summary(env_id, totals):
+    """'mean +- std, min' and PASS/FAIL against the handout's target."""
+    target = TARGETS.get(env_id)
+    verdict = "" if target is None else (" PASS" if totals.mean() >= target else " FAIL") + f" (target {target:g})"
+    return (f"{env_id}: {totals.mean():.2f} +- {totals.std():.2f} over {len(totals)} episodes, "
+            f"min {totals.min():.2f}{verdict}")
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(
+        description="Train PPO on an env with its block of hyperparameters.yaml, or evaluate a saved model.",
+        epilog="Any hyperparameter flag overrides that one value of the yaml block, e.g. --lr 1e-3.")
+    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
+                        help="gymnasium env id (CartPole-v0, LunarLander-v2, Reacher-v4)")
+    parser.add_argument("--config", default=DEFAULT_CONFIG, help="yaml file with one block per env id")
+    parser.add_argument("--out", default="learned_policy", help="folder for <env>/model.pt, metrics.csv, plot")
+    parser.add_argument("--eval", action="store_true",
+                        help="evaluate <out>/<env>/model.pt instead of training")
+    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes (with --eval)")
+    parser.add_argument("--eval_seed", type=int, default=2025, help="seed of the evaluation episodes")
+    parser.add_argument("--no_progress", action="store_true", help="hide the progress bar")
+    group = parser.add_argument_group("hyperparameters (override the yaml block)")
+    for name, (kind, help_text) in HYPERPARAMETERS.items():
+        group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS, help=help_text)
+    return parser.parse_args(argv)
+
+
+def run_evaluation(args):
+    model = load_model(os.path.join(args.out, args.env, "model.pt"))
+    np.random.seed(args.eval_seed)
+    env = gym.make(args.env)
+    totals = episode_returns(model, env, args.episodes)
+    env.close()
+    print(evaluation_summary(args.env, totals))
+    target = TARGETS.get(args.env)
+    return 0 if target is None or totals.mean() >= target else 1
+
+
+def run_training(args):
+    hyps = load_hyperparameters(args.env, args.config)
+    hyps.update({name: getattr(args, name) for name in HYPERPARAMETERS if hasattr(args, name)})
+    start = time.perf_counter()
+    policy = train(env_id=args.env, save_dir=args.out, progress=not args.no_progress, **hyps)
+    seconds = time.perf_counter() - start
+    final = policy.history[-1]
+    folder = os.path.join(args.out, args.env)
+    print(f"trained {args.env} in {seconds:.1f} s ({final['env_steps']} env steps); "
+          f"last mean return {final['mean_return']:.1f}; saved {folder}/model.pt, metrics.csv, "
+          f"learning_curve.png; evaluate with: python ppo.py --env {args.env} --eval")
+    return 0
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    try:
+        check_env_id(args.env)
+        if args.episodes < 1:
+            raise ValueError("--episodes must be at least 1")
+        return run_evaluation(args) if args.eval else run_training(args)
+    except ValueError as exc:
+        message = str(exc)
+        if args.eval and message.startswith("no model at"):
+            message += f"; train it first: python ppo.py --env {args.env}"
+        fail(message)
+    except KeyboardInterrupt:
+        fail("interrupted; nothing was saved for this run", code=130)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,341 @@
+"""Tests of the PPO pieces against independent references, and acceptance runs.
+
+    python -m pytest -q test_ppo.py                                          # everything
+    python test_ppo.py --env_id CartPole-v0 --path hyperparameters.yaml      # the course's form
+
+References are explicit loops and hand-written formulas (or torch.distributions), never this
+code's own earlier output.
+"""
+import argparse
+import math
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+import yaml
+
+import ppo
+from models import ActorCritic, ContinuousActorCritic
+
+
+# --- GAE -------------------------------------------------------------------------------------
+
+def reference_gae(rewards, values, dones, gamma, lam):
+    """A_t = sum_l (gamma lam)^l delta_{t+l}, summed forward until an episode end cuts it."""
+    num_steps, num_envs = rewards.shape
+    advantages = np.zeros((num_steps, num_envs))
+    for env in range(num_envs):
+        for t in range(num_steps):
+            total, weight = 0.0, 1.0
+            for k in range(t, num_steps):
+                next_value = 0.0 if dones[k, env] else values[k + 1, env]
+                delta = rewards[k, env] + gamma * next_value - values[k, env]
+                total += weight * delta
+                if dones[k, env]:
+                    break
+                weight *= gamma * lam
+            advantages[t, env] = total
+    return advantages, advantages + values[:-1]
+
+
+def run_gae(rewards, values, dones, gamma, lam):
+    adv, ret = ppo.compute_gae_returns(torch.tensor(rewards, dtype=torch.float64),
+                                       torch.tensor(values, dtype=torch.float64),
+                                       torch.tensor(dones, dtype=torch.float64), gamma, lam)
+    return adv.numpy(), ret.numpy()
+
+
+@pytest.mark.parametrize("done_rate", [0.0, 0.2, 1.0])
+@pytest.mark.parametrize("gamma,lam", [(0.99, 0.95), (0.9, 0.5), (1.0, 1.0), (0.99, 0.0)])
+def test_gae_matches_forward_sum(done_rate, gamma, lam):
+    rng = np.random.default_rng(0)
+    rewards = rng.normal(size=(12, 3))
+    values = rng.normal(size=(13, 3))
+    dones = (rng.random((12, 3)) < done_rate).astype(float)
+    adv, ret = run_gae(rewards, values, dones, gamma, lam)
+    ref_adv, ref_ret = reference_gae(rewards, values, dones, gamma, lam)
+    np.testing.assert_allclose(adv, ref_adv, atol=1e-10)
+    np.testing.assert_allclose(ret, ref_ret, atol=1e-10)
+
+
+def test_gae_lambda_one_gives_reward_to_go_plus_bootstrap():
+    rewards = np.array([[1.0], [2.0], [3.0], [4.0], [5.0]])
+    values = np.array([[0.3], [0.1], [-0.2], [0.7], [0.5], [10.0]])
+    dones = np.array([[0.0], [1.0], [0.0], [0.0], [0.0]])
+    _, ret = run_gae(rewards, values, dones, 1.0, 1.0)
+    # Episode 1 ends after step 1; episode 2 is cut by the rollout and bootstrapped with V = 10.
+    np.testing.assert_allclose(ret[:, 0], [1 + 2, 2, 3 + 4 + 5 + 10, 4 + 5 + 10, 5 + 10])
+
+
+def test_gae_lambda_zero_is_one_step_td():
+    rng = np.random.default_rng(1)
+    rewards, values = rng.normal(size=(6, 2)), rng.normal(size=(7, 2))
+    dones = np.array([[0, 1], [1, 0], [0, 0], [1, 1], [0, 0], [0, 1]], dtype=float)
+    adv, ret = run_gae(rewards, values, dones, 0.9, 0.0)
+    td_target = rewards + 0.9 * values[1:] * (1 - dones)
+    np.testing.assert_allclose(ret, td_target, atol=1e-12)
+    np.testing.assert_allclose(adv, td_target - values[:-1], atol=1e-12)
+
+
+def test_gae_rejects_values_without_bootstrap_row():
+    with pytest.raises(ValueError, match="values"):
+        ppo.compute_gae_returns(torch.zeros(4, 2), torch.zeros(4, 2), torch.zeros(4, 2), 0.99, 0.95)
+
+
+# --- the clipped loss ------------------------------------------------------------------------
+
+class FixedAgent(torch.nn.Module):
+    """An 'agent' whose action_value returns given log-probs, entropies and values."""
+
+    def __init__(self, logprobs, entropy, values):
+        super().__init__()
+        self.logprobs = torch.nn.Parameter(torch.tensor(logprobs))
+        self.entropy, self.values = torch.tensor(entropy), torch.tensor(values)
+
+    def action_value(self, states, actions):
+        return actions, self.logprobs, self.entropy, self.values
+
+
+def test_ppo_loss_matches_hand_formula():
+    # ratios 0.5 and 1.6 fall outside [0.8, 1.2] on either side, 1.1 inside; both signs of A.
+    ratios = [0.5, 0.5, 1.6, 1.6, 1.1, 1.1]
+    advantages = [1.0, -2.0, 3.0, -1.5, 0.7, -0.4]
+    old_logprobs = [-1.0, -0.5, -2.0, -1.2, -0.3, -0.9]
+    new_logprobs = [o + math.log(r) for o, r in zip(old_logprobs, ratios)]
+    values, returns = [0.5, 1.0, -1.0, 2.0, 0.0, 0.3], [1.0, 0.0, 0.5, 2.5, -1.0, 0.3]
+    entropy = [0.6, 0.5, 0.4, 0.3, 0.2, 0.1]
+    clip, c1, c2 = 0.2, 0.5, 0.01
+
+    surrogate = []
+    for r, a in zip(ratios, advantages):
+        clipped = min(max(r, 1 - clip), 1 + clip)
+        surrogate.append(min(r * a, clipped * a))
+    expected = (-sum(surrogate) / 6
+                + c1 * sum((v - R) ** 2 for v, R in zip(values, returns)) / 6
+                - c2 * sum(entropy) / 6)
+
+    agent = FixedAgent(new_logprobs, entropy, values)
+    loss = ppo.ppo_loss(agent, torch.zeros(6, 1), torch.zeros(6), torch.tensor(advantages),
+                        torch.tensor(old_logprobs), torch.tensor(returns), clip, c2, c1)
+    assert loss.shape == ()
+    assert loss.item() == pytest.approx(expected, abs=1e-6)
+
+    # The clipped side carries no gradient: only samples where min() picks r*A move log pi.
+    loss.backward()
+    moved = agent.logprobs.grad.abs() > 0
+    unclipped = [r * a <= min(max(r, 1 - clip), 1 + clip) * a for r, a in zip(ratios, advantages)]
+    assert moved.tolist() == unclipped
+
+
+# --- models ----------------------------------------------------------------------------------
+
+def test_discrete_log_probs_and_entropy():
+    torch.manual_seed(0)
+    model = ActorCritic(4, 3)
+    for layer in model.actor:  # larger weights so the distribution is far from uniform
+        if isinstance(layer, torch.nn.Linear):
+            torch.nn.init.normal_(layer.weight, std=1.0)
+    states = torch.randn(5, 4)
+    logp = torch.stack([model.action_value(states, torch.full((5,), a))[1] for a in range(3)], 1)
+    np.testing.assert_allclose(logp.exp().sum(1).detach().numpy(), 1.0, atol=1e-6)
+
+    logits = model.actor(states).detach().numpy().astype(np.float64)
+    probs = np.exp(logits) / np.exp(logits).sum(1, keepdims=True)
+    np.testing.assert_allclose(logp.exp().detach().numpy(), probs, atol=1e-6)
+    _, _, entropy, _ = model.action_value(states)
+    np.testing.assert_allclose(entropy.detach().numpy(), -(probs * np.log(probs)).sum(1), atol=1e-5)
+
+
+def test_discrete_sampling_follows_the_probabilities():
+    torch.manual_seed(0)
+    model = ActorCritic(2, 3)
+    torch.nn.init.normal_(model.actor[-1].weight, std=2.0)
+    state = torch.tensor([0.5, -1.0])
+    counts = np.bincount([int(model.action_value(state)[0]) for _ in range(6000)], minlength=3)
+    logits = model.actor(state).detach().numpy().astype(np.float64)
+    probs = np.exp(logits) / np.exp(logits).sum()
+    np.testing.assert_allclose(counts / 6000, probs, atol=0.03)
+
+
+@pytest.mark.parametrize("make", [lambda: ActorCritic(4, 2), lambda: ContinuousActorCritic(4, 2)])
+def test_critic_gets_gradients_through_action_value(make):
+    model = make()
+    _, _, _, value = model.action_value(torch.randn(8, 4))
+    value.sum().backward()
+    assert all(p.grad is not None and p.grad.abs().sum() > 0 for p in model.critic.parameters())
+
+
+def test_continuous_log_prob_entropy_and_round_trip():
+    torch.manual_seed(0)
+    model = ContinuousActorCritic(5, 3, init_log_std=-0.5)
+    with torch.no_grad():
+        model.log_std.copy_(torch.tensor([-0.5, 0.2, -1.0]))
+    states, actions = torch.randn(7, 5), torch.randn(7, 3) * 2
+    out_action, log_prob, entropy, _ = model.action_value(states, actions)
+    assert torch.equal(out_action, actions)
+
+    mean = model.actor_mean(states)
+    reference = torch.distributions.Normal(mean, model.log_std.exp())
+    np.testing.assert_allclose(log_prob.detach().numpy(), reference.log_prob(actions).sum(1).detach().numpy(), atol=1e-5)
+    np.testing.assert_allclose(entropy.detach().numpy(), reference.entropy().sum(1).detach().numpy(), atol=1e-5)
+    assert torch.allclose(entropy, entropy[0].expand(7))  # state-independent std
+
+
+def test_continuous_training_samples_raw_and_eval_clips():
+    torch.manual_seed(0)
+    model = ContinuousActorCritic(3, 2, init_log_std=1.5)  # std ~4.5: most samples exceed [-1, 1]
+    states = torch.zeros(500, 3)
+    raw = model.action_value(states)[0]
+    assert raw.abs().max() > 1.5
+    model.eval()
+    clipped = model.action_value(states)[0]
+    assert clipped.min() >= -1 and clipped.max() <= 1
+
+
+def test_single_state_shapes():
+    for model, action_shape in [(ActorCritic(4, 2), ()), (ContinuousActorCritic(4, 2), (2,))]:
+        action, log_prob, entropy, value = model.action_value(torch.zeros(4))
+        assert action.shape == action_shape
+        assert log_prob.shape == entropy.shape == value.shape == model.value(torch.zeros(4)).shape == ()
+
+
+def test_observation_normalizer_matches_numpy():
+    model = ActorCritic(3, 2, obs_norm=True)
+    rng = np.random.default_rng(0)
+    batches = [rng.normal(loc=5, scale=3, size=(n, 3)) for n in (10, 37, 100)]
+    for batch in batches:
+        model.update_obs_norm(torch.tensor(batch))
+    data = np.concatenate(batches)
+    np.testing.assert_allclose(model.obs_norm.mean.numpy(), data.mean(0), rtol=1e-5)
+    np.testing.assert_allclose(model.obs_norm.var.numpy(), data.var(0), rtol=1e-4)
+
+
+# --- episode ends in the trainer -------------------------------------------------------------
+
+class ConstantRewardEnv(gym.Env):
+    """Reward 1 every step, one constant observation; it never terminates on its own unless
+    `terminate_after` is set. With a time limit (truncation) the true value is 1 / (1 - gamma)."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    action_space = gym.spaces.Discrete(2)
+
+    def __init__(self, terminate_after=None):
+        self.terminate_after, self.t = terminate_after, 0
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action):
+        self.t += 1
+        terminated = self.terminate_after is not None and self.t >= self.terminate_after
+        return np.zeros(1, np.float32), 1.0, terminated, False, {}
+
+
+gym.register("ConstantRewardTruncated-v0", entry_point=ConstantRewardEnv, max_episode_steps=5)
+gym.register("ConstantRewardTerminated-v0", entry_point=ConstantRewardEnv, kwargs={"terminate_after": 5})
+
+
+def learned_value(env_id, gamma):
+    policy = ppo.train(env_id=env_id, epochs=40, num_envs=2, gamma=gamma, gae_lambda=1.0, lr=0.02,
+                       num_steps=50, minibatch_size=100, update_epochs=4, ent_coef=0.0, vf_coef=1.0,
+                       max_grad_norm=10.0, seed=0, save_dir=None, progress=False)
+    return policy.value(torch.zeros(1)).item()
+
+
+def test_truncation_is_bootstrapped_and_termination_is_not():
+    gamma = 0.9
+    # Truncated every 5 steps, the return goes on forever: V = 1 / (1 - gamma) = 10.
+    assert learned_value("ConstantRewardTruncated-v0", gamma) == pytest.approx(1 / (1 - gamma), rel=0.05)
+    # Terminated after 5 steps, the one observation's value is the mean over the 5 steps of
+    # the discounted reward-to-go: (1/5) sum_k (1 - gamma^k) / (1 - gamma), k = 1..5.
+    expected = np.mean([(1 - gamma**k) / (1 - gamma) for k in range(1, 6)])
+    assert learned_value("ConstantRewardTerminated-v0", gamma) == pytest.approx(expected, rel=0.05)
+
+
+# --- saving, loading and the command line ----------------------------------------------------
+
+def test_saved_model_loads_with_plain_torch_load(tmp_path):
+    policy = ppo.train(env_id="Reacher-v4", epochs=1, num_envs=2, num_steps=16, minibatch_size=16,
+                       obs_norm=True, seed=3, save_dir=str(tmp_path), progress=False)
+    path = tmp_path / "Reacher-v4" / "model.pt"
+    assert {p.name for p in (tmp_path / "Reacher-v4").iterdir()} == {"model.pt", "metrics.csv", "learning_curve.png"}
+    code = ("import torch, gymnasium as gym, models, ppo; m = torch.load(r'%s'); "
+            "print(ppo.val(m, gym.make('Reacher-v4'), num_ep=2))" % path)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert math.isfinite(float(out.stdout.split()[-1]))
+    loaded = torch.load(path)
+    assert not loaded.training
+    torch.testing.assert_close(loaded.obs_norm.mean, policy.obs_norm.mean)
+
+
+def test_same_seed_same_result():
+    kwargs = dict(env_id="CartPole-v0", epochs=3, num_envs=2, num_steps=32, minibatch_size=16,
+                  seed=7, save_dir=None, progress=False)
+    first, second = ppo.train(**kwargs), ppo.train(**kwargs)
+    for a, b in zip(first.state_dict().values(), second.state_dict().values()):
+        assert torch.equal(a, b)
+    assert [m["mean_return"] for m in first.history] == [m["mean_return"] for m in second.history]
+
+
+def run_cli(capsys, *argv):
+    with pytest.raises(SystemExit) as exit_info:
+        ppo.main(list(argv))
+    err = capsys.readouterr().err.strip()
+    return exit_info.value.code, err
+
+
+@pytest.mark.parametrize("setup,argv,message", [
+    (None, ["--env", "CartPol-v0"], "unknown env id"),
+    ("LunarLander-v2: {lr: 0.1}\n", ["--env", "CartPole-v0"], "no block for CartPole-v0"),
+    ("CartPole-v0: {lr: 0.1\n", ["--env", "CartPole-v0"], "not valid YAML"),
+    ("CartPole-v0: {learning_rate: 0.1}\n", ["--env", "CartPole-v0"], "unknown hyperparameter"),
+    (None, ["--env", "CartPole-v0", "--eval"], "train it first"),
+])
+def test_cli_errors_are_one_line(tmp_path, capsys, setup, argv, message):
+    config = tmp_path / "hyps.yaml"
+    config.write_text(setup or "CartPole-v0: {epochs: 1}\n")
+    code, err = run_cli(capsys, *argv, "--config", str(config), "--out", str(tmp_path))
+    assert code != 0
+    assert message in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_cli_rejects_bad_flag_values(capsys):
+    code, err = run_cli(capsys, "--lr", "fast")
+    assert code == 2 and "--lr" in err
+
+
+# --- acceptance ------------------------------------------------------------------------------
+
+def load_block(env_id, path=ppo.DEFAULT_CONFIG):
+    with open(path) as f:
+        return yaml.safe_load(f)[env_id]
+
+
+def trained_score(env_id, path=ppo.DEFAULT_CONFIG):
+    policy = ppo.train(env_id=env_id, save_dir=None, progress=False, **load_block(env_id, path))
+    np.random.seed(12345)
+    return ppo.val(policy, gym.make(env_id), num_ep=100)
+
+
+def test_cartpole_acceptance():
+    score = trained_score("CartPole-v0")
+    print(f"CartPole-v0: {score:.1f}")
+    assert score >= ppo.TARGETS["CartPole-v0"]
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description="Train with a yaml block and check the handout's target.")
+    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(ppo.TARGETS))
+    parser.add_argument("--path", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml")
+    args = parser.parse_args()
+    score = trained_score(args.env_id, args.path)
+    target = ppo.TARGETS[args.env_id]
+    print(f"{args.env_id}: average reward {score:.2f} over 100 episodes; target {target:g}: "
+          f"{'PASS' if score >= target else 'FAIL'}")
+    sys.exit(0 if score >= target else 1)
