@@ -74,6 +74,35 @@ def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
     save_figure(fig, path)
 
 
+def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2):
+    """Run one episode of `act` (observation -> action) on env_id and save it as a GIF.
+
+    Renders off-screen (rgb_array); MuJoCo needs EGL when there is no display. Every
+    `frame_skip`-th frame at 1/`shrink` resolution keeps the file small. Returns the episode's
+    total reward.
+    """
+    import gymnasium as gym
+    import imageio
+
+    if not os.environ.get("DISPLAY"):
+        os.environ.setdefault("MUJOCO_GL", "egl")
+    env = gym.make(env_id, render_mode="rgb_array")
+    obs, _ = env.reset(seed=seed)
+    frames, total = [env.render()], 0.0
+    for step in range(max_steps):
+        obs, reward, terminated, truncated, _ = env.step(act(obs))
+        total += reward
+        if step % frame_skip == 0 or terminated or truncated:
+            frames.append(env.render())
+        if terminated or truncated:
+            break
+    env.close()
+    frames = [frame[::shrink, ::shrink] for frame in frames]
+    with atomic_path(path) as tmp:
+        imageio.mimsave(tmp, frames, format="GIF", duration=1000 * frame_skip / 50, loop=0)
+    return total
+
+
 def fail(message, code=2):
     """End a script with a one-line error instead of a traceback."""
     print(f"error: {message}", file=sys.stderr)

@@ -24,7 +24,7 @@ import torch.nn as nn
 import yaml
 from tqdm import tqdm
 
-from common import atomic_path, fail, plot_curve, write_csv
+from common import atomic_path, fail, plot_curve, record_gif, write_csv
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
@@ -446,6 +446,7 @@ def parse_args(argv):
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes (with --eval)")
     parser.add_argument("--eval_seed", type=int, default=2025, help="seed of the evaluation episodes")
+    parser.add_argument("--record", metavar="PATH", help="with --eval: also save one episode as a GIF at PATH")
     parser.add_argument("--no_progress", action="store_true", help="hide the progress bar")
     group = parser.add_argument_group("hyperparameters (override the yaml block)")
     for name, (kind, help_text) in HYPERPARAMETERS.items():
@@ -460,6 +461,12 @@ def run_evaluation(args):
     totals = episode_returns(model, env, args.episodes)
     env.close()
     print(evaluation_summary(args.env, totals))
+    if args.record:
+        def act(obs):
+            with torch.no_grad():
+                return model.action_value(torch.as_tensor(obs, dtype=torch.float32))[0].numpy()
+        total = record_gif(args.env, act, args.record, seed=args.eval_seed)
+        print(f"recorded one episode (total reward {total:.1f}) to {args.record}")
     target = TARGETS.get(args.env)
     return 0 if target is None or totals.mean() >= target else 1
 

@@ -1,0 +1,89 @@
+"""Benchmark the committed PPO configurations: time, throughput, sample efficiency, score.
+
+    python bench_ppo.py --env LunarLander-v2 --seeds 0-9      # train + evaluate each seed
+    python bench_ppo.py --env LunarLander-v2 --throughput     # trainer vs. the simulator alone
+
+Seeds run one after another (never two trainings at once: their timings would be meaningless).
+Per seed it prints training wall time, env steps/s, the env steps and seconds until the
+training's rolling 100-episode mean first reached the handout's target, and the evaluation mean
++- std over 100 fresh episodes; then the medians. --csv writes the rows for the report.
+"""
+import argparse
+import statistics
+import sys
+
+import ppo
+from common import fail, positive_int, write_csv
+from experiments import parse_seeds, raw_env_rate, run_seed, summarize
+
+
+def fmt(value, spec):
+    return format("-", spec.rstrip("dfe").split(".")[0]) if value is None else format(value, spec)
+
+
+def bench_seeds(env_id, config, seeds, csv_path):
+    print(f"{env_id}: {len(seeds)} seeds, target {ppo.TARGETS[env_id]:g}, config {config}")
+    print(f"{'seed':>4} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
+    runs = []
+    for seed in seeds:
+        run = run_seed(env_id, config, seed)
+        runs.append(run)
+        print(f"{seed:>4} {run['train_s']:>8.1f} {run['steps_per_s']:>8.0f} "
+              f"{fmt(run['steps_to_target'], '>12d')} {fmt(run['seconds_to_target'], '>8.1f')} "
+              f"{run['score']:>8.2f} +- {run['score_std']:<6.2f}{'' if run['passed'] else ' FAIL'}", flush=True)
+    s = summarize(runs)
+    print(f"median: train {s['train_s_median']:.1f} s, {s['steps_per_s_median']:.0f} steps/s, "
+          f"target reached after {fmt(s['steps_to_target_median'], '.0f')} steps / "
+          f"{fmt(s['seconds_to_target_median'], '.1f')} s; score median {s['score_median']:.2f}, "
+          f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}; {s['passed']}/{s['seeds']} seeds "
+          f">= {ppo.TARGETS[env_id]:g}")
+    if csv_path:
+        write_csv(csv_path, [{k: v for k, v in r.items() if k != "history"} for r in runs])
+        print(f"rows written to {csv_path}")
+
+
+def bench_throughput(env_id, config, iterations, repeats):
+    """Median env steps/s of training (collection + update) against random-action stepping of
+    the same SyncVectorEnv, measured alternately in the same process."""
+    num_envs = config.get("num_envs", 4)
+    steps = config.get("num_steps", 128)
+    raw, trained = [], []
+    for repeat in range(repeats):
+        raw.append(raw_env_rate(env_id, num_envs, steps=steps * 4, seed=repeat))
+        policy = ppo.train(env_id=env_id, **{**config, "epochs": iterations, "seed": repeat},
+                           save_dir=None, progress=False)
+        # The first iteration pays one-off costs (lazy imports, allocator warm-up).
+        trained.append(statistics.median(m["steps_per_s"] for m in policy.history[1:]))
+        print(f"repeat {repeat}: env only {raw[-1]:.0f} steps/s, training {trained[-1]:.0f} steps/s", flush=True)
+    raw_m, trained_m = statistics.median(raw), statistics.median(trained)
+    print(f"{env_id}, {num_envs} envs x {steps} steps, minibatch {config.get('minibatch_size')}, "
+          f"{config.get('update_epochs')} epochs: env only {raw_m:.0f} steps/s, training "
+          f"{trained_m:.0f} steps/s; trainer overhead {raw_m / trained_m:.2f}x the simulator")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(ppo.TARGETS))
+    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml")
+    parser.add_argument("--seeds", default="0-9", help="training seeds, e.g. 0-9 or 1,3,5")
+    parser.add_argument("--csv", help="write the per-seed rows to this CSV file")
+    parser.add_argument("--throughput", action="store_true",
+                        help="measure training steps/s against the env-only rate instead")
+    parser.add_argument("--iterations", type=positive_int, default=8, help="iterations per throughput run")
+    parser.add_argument("--repeats", type=positive_int, default=3, help="throughput repeats (median)")
+    args = parser.parse_args(argv)
+    try:
+        config = ppo.load_hyperparameters(args.env, args.config)
+        config.pop("seed", None)
+        seeds = parse_seeds(args.seeds)
+    except ValueError as exc:
+        fail(str(exc))
+    if args.throughput:
+        bench_throughput(args.env, config, args.iterations, args.repeats)
+    else:
+        bench_seeds(args.env, config, seeds, args.csv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

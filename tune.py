@@ -1,0 +1,229 @@
+"""Hyperparameter search for PPO with Optuna (TPE sampler, median pruning, several seeds a trial).
+
+    python tune.py --env_id LunarLander-v2 --num_trials 30             # search, 1 worker
+    python tune.py --env_id LunarLander-v2 --num_trials 30 --jobs 2    # 2 worker processes
+    python tune.py --env_id Reacher-v4 --try lr=1e-3 num_envs=16       # score one given config
+    python tune.py --write_record                                      # storage -> yaml record
+
+Every trial, searched or given with --try, lands in the Optuna storage (default: the SQLite
+file tune.db here; nothing to install or start). Workers on one machine or many share a study
+by pointing --storage at one URL: sqlite:///tune.db locally, or
+postgresql://user:pass@host/db, mysql+pymysql://user:pass@host/db for a cluster. When a worker
+finishes, the record of every trial (config, score over seeds, training time) is rewritten
+under the `tuning_record` key of hyperparameters.yaml; the env blocks above it are untouched.
+
+A trial's objective is the mean over --seeds training seeds of the evaluation score (100 fresh
+episodes); its training time is recorded beside it. A trial whose first seed's learning curve
+falls below the median of earlier trials at the same fraction of the step budget is pruned.
+"""
+import argparse
+import contextlib
+import fcntl
+import math
+import multiprocessing
+import os
+import sys
+
+import optuna
+import yaml
+
+import ppo
+from common import atomic_path, fail, positive_int
+from experiments import parse_seeds, run_seed, summarize
+
+DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
+# Env steps one training run of a trial may use (the number of iterations follows from it).
+DEFAULT_BUDGET = {"CartPole-v0": 60_000, "LunarLander-v2": 1_500_000, "Reacher-v4": 2_000_000}
+RECORD_MARKER = "# --- Tuning record: written by tune.py (python tune.py --write_record); do not edit. ---"
+
+
+def sample_config(trial, env_id, budget):
+    """The search space: the handout's list, plus network width, normalisation and schedules."""
+    config = {
+        "num_envs": trial.suggest_categorical("num_envs", [4, 8, 16, 32]),
+        "num_steps": trial.suggest_categorical("num_steps", [64, 128, 256, 512, 1024]),
+        "minibatch_size": trial.suggest_categorical("minibatch_size", [128, 256, 512, 1024, 2048, 4096]),
+        "update_epochs": trial.suggest_int("update_epochs", 3, 15),
+        "lr": trial.suggest_float("lr", 1e-4, 5e-3, log=True),
+        "gamma": trial.suggest_categorical("gamma", [0.98, 0.99, 0.995, 0.999]),
+        "gae_lambda": trial.suggest_categorical("gae_lambda", [0.9, 0.95, 0.98, 0.99]),
+        "clip_ratio": trial.suggest_categorical("clip_ratio", [0.1, 0.2, 0.3]),
+        "ent_coef": trial.suggest_categorical("ent_coef", [0.0, 0.001, 0.005, 0.01, 0.02]),
+        "vf_coef": trial.suggest_categorical("vf_coef", [0.25, 0.5, 1.0]),
+        "max_grad_norm": trial.suggest_categorical("max_grad_norm", [0.5, 1.0, 5.0]),
+        "hidden_sizes": [trial.suggest_categorical("hidden", [64, 128, 256])] * 2,
+        "anneal_lr": trial.suggest_categorical("anneal_lr", [True, False]),
+        "obs_norm": trial.suggest_categorical("obs_norm", [True, False]),
+        "reward_scale": trial.suggest_categorical("reward_scale", [True, False]),
+    }
+    if env_id == "Reacher-v4":
+        config["init_log_std"] = trial.suggest_categorical("init_log_std", [-1.0, -0.5, 0.0])
+    batch = config["num_envs"] * config["num_steps"]
+    config["minibatch_size"] = min(config["minibatch_size"], batch)
+    config["epochs"] = max(1, budget // batch)
+    return config
+
+
+def evaluate_trial(trial, env_id, config, seeds):
+    """Run every seed; prune on the first seed's curve; store figures as user attributes."""
+    def report_progress(metrics):
+        step = int(100 * metrics["iteration"] / config["epochs"])
+        if not math.isnan(metrics["mean_return"]):
+            trial.report(metrics["mean_return"], step)
+            if trial.should_prune():
+                raise optuna.TrialPruned()
+
+    runs = []
+    for i, seed in enumerate(seeds):
+        runs.append(run_seed(env_id, config, seed, callback=report_progress if i == 0 else None))
+        print(f"  trial {trial.number} seed {seed}: score {runs[-1]['score']:.2f}, "
+              f"{runs[-1]['train_s']:.1f} s", flush=True)
+    summary = summarize(runs)
+    trial.set_user_attr("scores", [round(r["score"], 2) for r in runs])
+    for key in ("train_s_median", "score_min", "passed", "steps_to_target_median"):
+        trial.set_user_attr(key, summary[key])
+    return summary["score_mean"]
+
+
+def open_study(env_id, storage):
+    storage = optuna.storages.RDBStorage(storage, engine_kwargs={"connect_args": {"timeout": 60}}) \
+        if storage.startswith("sqlite") else storage
+    return optuna.create_study(
+        study_name=f"ppo-{env_id}", storage=storage, load_if_exists=True, direction="maximize",
+        sampler=optuna.samplers.TPESampler(n_startup_trials=8),
+        pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=30))
+
+
+def search_worker(env_id, storage, num_trials, seeds, budget):
+    """One worker process: run num_trials trials of the shared study."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = open_study(env_id, storage)
+
+    def objective(trial):
+        config = sample_config(trial, env_id, budget)
+        trial.set_user_attr("config", config)
+        return evaluate_trial(trial, env_id, config, seeds)
+
+    study.optimize(objective, n_trials=num_trials)
+
+
+def try_config(env_id, storage, overrides, seeds, config_path=ppo.DEFAULT_CONFIG):
+    """Score the committed block with `overrides` applied, and record it as a trial."""
+    config = ppo.load_hyperparameters(env_id, config_path)
+    config.pop("seed", None)
+    config.update(overrides)
+    study = open_study(env_id, storage)
+    trial = study.ask()
+    trial.set_user_attr("config", config)
+    trial.set_user_attr("source", "given")
+    try:
+        value = evaluate_trial(trial, env_id, config, seeds)
+    except optuna.TrialPruned:  # a given config is judged whole, never pruned
+        value = None
+    study.tell(trial, value, state=optuna.trial.TrialState.COMPLETE if value is not None
+               else optuna.trial.TrialState.PRUNED)
+    return value, trial.user_attrs
+
+
+def parse_overrides(pairs):
+    overrides = {}
+    for pair in pairs:
+        name, sep, text = pair.partition("=")
+        if not sep or name not in ppo.HYPERPARAMETERS:
+            raise ValueError(f"--try expects name=value with a known hyperparameter, got {pair!r}")
+        overrides[name] = yaml.safe_load(text)
+    return overrides
+
+
+def record_rows(study):
+    rows = []
+    for trial in study.trials:
+        if trial.state not in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED):
+            continue
+        attrs = trial.user_attrs
+        rows.append({
+            "trial": trial.number,
+            "source": attrs.get("source", "search"),
+            "state": trial.state.name.lower(),
+            "score_mean": None if trial.value is None else round(trial.value, 2),
+            "scores": attrs.get("scores"),
+            "seeds_passed": attrs.get("passed"),
+            "train_s_median": None if "train_s_median" not in attrs else round(attrs["train_s_median"], 1),
+            "config": attrs.get("config"),
+        })
+    return rows
+
+
+@contextlib.contextmanager
+def locked(path):
+    with open(path + ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def write_record(storage, config_path=ppo.DEFAULT_CONFIG):
+    """Rewrite the tuning_record part of hyperparameters.yaml from every study in storage."""
+    with locked(config_path):
+        with open(config_path) as f:
+            head = f.read().split(RECORD_MARKER)[0].rstrip() + "\n\n"
+        record = {}
+        for summary in optuna.study.get_all_study_summaries(storage):
+            if summary.study_name.startswith("ppo-"):
+                study = optuna.load_study(study_name=summary.study_name, storage=storage)
+                record[summary.study_name[len("ppo-"):]] = record_rows(study)
+        body = yaml.safe_dump({ppo.RESULTS_KEY: record}, sort_keys=False, default_flow_style=None, width=110)
+        with atomic_path(config_path) as tmp, open(tmp, "w") as f:
+            f.write(head + RECORD_MARKER + "\n" + body)
+    return {env: len(rows) for env, rows in record.items()}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     epilog=__doc__.split("\n\n", 1)[1])
+    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(ppo.TARGETS))
+    parser.add_argument("--num_trials", type=positive_int, default=20, help="trials to run (over all workers)")
+    parser.add_argument("--jobs", type=positive_int, default=1, help="worker processes sharing the study")
+    parser.add_argument("--seeds", default="0-2", help="training seeds per trial, e.g. 0-2")
+    parser.add_argument("--budget", type=positive_int, help="env steps per training run "
+                        f"(default per env: {DEFAULT_BUDGET})")
+    parser.add_argument("--storage", default=DEFAULT_STORAGE, help="Optuna storage URL shared by all workers")
+    parser.add_argument("--try", dest="given", nargs="+", metavar="NAME=VALUE",
+                        help="score the committed block with these values changed, instead of searching")
+    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml (blocks and record)")
+    parser.add_argument("--write_record", action="store_true", help="only rewrite the yaml record")
+    parser.add_argument("--no_record", action="store_true", help="do not rewrite hyperparameters.yaml")
+    args = parser.parse_args(argv)
+    try:
+        seeds = parse_seeds(args.seeds)
+        if args.write_record:
+            print(f"tuning record written: {write_record(args.storage, args.config)} trials per env")
+            return 0
+        if args.given:
+            value, attrs = try_config(args.env_id, args.storage, parse_overrides(args.given), seeds, args.config)
+            print(f"{args.env_id} {attrs['config']}: score {value}, per seed {attrs.get('scores')}, "
+                  f"median train {attrs.get('train_s_median', float('nan')):.1f} s")
+        else:
+            budget = args.budget or DEFAULT_BUDGET[args.env_id]
+            shares = [args.num_trials // args.jobs + (i < args.num_trials % args.jobs) for i in range(args.jobs)]
+            workers = [multiprocessing.Process(target=search_worker,
+                                               args=(args.env_id, args.storage, n, seeds, budget))
+                       for n in shares if n > 0]
+            for worker in workers:
+                worker.start()
+            for worker in workers:
+                worker.join()
+            if any(worker.exitcode for worker in workers):
+                fail("a worker failed; see its output above", code=1)
+            study = open_study(args.env_id, args.storage)
+            best = study.best_trial
+            print(f"best trial {best.number}: score {best.value:.2f}, config {best.user_attrs['config']}")
+        if not args.no_record:
+            print(f"tuning record in hyperparameters.yaml: {write_record(args.storage, args.config)} trials per env")
+    except ValueError as exc:
+        fail(str(exc))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
