@@ -18,7 +18,6 @@ if __name__ == "__main__":
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
-import warnings  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
@@ -80,7 +79,6 @@ def main():
                         help="runs of each variant; the median wall time is reported "
                              "(default: 3)")
     args = parser.parse_args()
-    warnings.filterwarnings("ignore", message=".*CartPole-v0 is out of date")
 
     times = {name: [] for name in VARIANTS}
     final_reward = {}

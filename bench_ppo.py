@@ -13,8 +13,8 @@ import statistics
 import sys
 
 import ppo
-from common import fail, positive_int, write_csv
-from experiments import parse_seeds, raw_env_rate, run_seed, summarize
+from common import fail, parse_seeds, positive_int, write_csv
+from experiments import raw_env_rate, run_seed, summarize
 
 
 def fmt(value, spec):

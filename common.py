@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # never open a window: the scripts run on headless machines too
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 # The handout pins CartPole-v0; gymnasium's nudge towards v1 would only add noise to every run.
 warnings.filterwarnings("ignore", message=r".*CartPole-v0 is out of date")
@@ -30,8 +31,11 @@ def atomic_path(path):
     stem, ext = os.path.splitext(os.path.basename(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=ext, dir=folder)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
     try:
         yield tmp
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -70,6 +74,7 @@ def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
         ax.axhline(target, color="gray", linestyle="--", label=f"target {target:g}")
         ax.legend(loc="lower right")
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     ax.grid(alpha=0.3)
     save_figure(fig, path)
 
@@ -86,6 +91,7 @@ def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2)
 
     if not os.environ.get("DISPLAY"):
         os.environ.setdefault("MUJOCO_GL", "egl")
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # pygame (CartPole) draws off-screen
     env = gym.make(env_id, render_mode="rgb_array")
     obs, _ = env.reset(seed=seed)
     frames, total = [env.render()], 0.0
@@ -101,6 +107,28 @@ def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2)
     with atomic_path(path) as tmp:
         imageio.mimsave(tmp, frames, format="GIF", duration=1000 * frame_skip / 50, loop=0)
     return total
+
+
+def parse_seeds(text):
+    """'0-9' -> [0..9]; '1,4,7' -> [1, 4, 7]; '3' -> [3]. ValueError if malformed or negative."""
+    seeds = []
+    try:
+        for part in text.split(","):
+            first, _, last = part.partition("-")
+            seeds.extend(range(int(first), int(last or first) + 1))
+    except ValueError:
+        raise ValueError(f"{text!r} is not a seed list like 0-19 or 0,4,7") from None
+    if not seeds:
+        raise ValueError(f"{text!r} names no seed (write the lower end first, as in 0-19)")
+    return seeds
+
+
+def seed_list(text):
+    """argparse type for `parse_seeds`."""
+    try:
+        return parse_seeds(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def fail(message, code=2):

@@ -14,15 +14,6 @@ import ppo
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
 
 
-def parse_seeds(text):
-    """'0-9' -> [0..9]; '1,4,7' -> [1, 4, 7]; '3' -> [3]."""
-    seeds = []
-    for part in text.split(","):
-        first, _, last = part.partition("-")
-        seeds.extend(range(int(first), int(last or first) + 1))
-    return seeds
-
-
 def first_crossing(history, target):
     """(env steps, seconds) when the rolling 100-episode mean first reached target, or (None, None)."""
     for metrics in history:

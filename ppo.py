@@ -230,7 +230,7 @@ def train(
 
             if return_scaler is not None:
                 discounted_return = discounted_return * gamma + reward
-                return_scaler.update(discounted_return[:, None])
+                return_scaler.update(discounted_return)
                 reward = reward / np.sqrt(return_scaler.var.item() + 1e-8)
                 discounted_return[done] = 0.0
             # A time-limit truncation is not a terminal state: the return goes on past the cut,

@@ -16,7 +16,6 @@ from train_npg import HORIZON, sample, sample_actions, train
 
 D = utils.NUM_FEATURES
 # The handout prescribes CartPole-v0; gymnasium's advice to move to v1 does not apply.
-pytestmark = pytest.mark.filterwarnings("ignore:.*CartPole-v0 is out of date")
 
 
 def random_state(rng):

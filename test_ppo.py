@@ -310,6 +310,26 @@ def test_cli_rejects_bad_flag_values(capsys):
     assert code == 2 and "--lr" in err
 
 
+# --- tune.py -------------------------------------------------------------------------------
+
+def test_tune_two_workers_share_one_sqlite_study(tmp_path):
+    config = tmp_path / "hyperparameters.yaml"
+    config.write_text(open(ppo.DEFAULT_CONFIG).read())
+    storage = f"sqlite:///{tmp_path / 'study.db'}"
+    out = subprocess.run([sys.executable, "tune.py", "--env_id", "CartPole-v0", "--num_trials", "2",
+                          "--jobs", "2", "--seeds", "0", "--budget", "1024", "--storage", storage,
+                          "--config", str(config)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    import optuna
+    trials = optuna.load_study(study_name="ppo-CartPole-v0", storage=storage).trials
+    assert len(trials) == 2
+    assert all(t.state == optuna.trial.TrialState.COMPLETE and t.value is not None for t in trials)
+    record = yaml.safe_load(config.read_text())[ppo.RESULTS_KEY]["CartPole-v0"]
+    assert sorted(row["trial"] for row in record) == [0, 1]
+    # The env blocks above the record are kept as they were.
+    assert ppo.load_hyperparameters("CartPole-v0", str(config)) == ppo.load_hyperparameters("CartPole-v0")
+
+
 # --- acceptance ------------------------------------------------------------------------------
 
 def load_block(env_id, path=ppo.DEFAULT_CONFIG):
@@ -323,10 +343,12 @@ def trained_score(env_id, path=ppo.DEFAULT_CONFIG):
     return ppo.val(policy, gym.make(env_id), num_ep=100)
 
 
-def test_cartpole_acceptance():
-    score = trained_score("CartPole-v0")
-    print(f"CartPole-v0: {score:.1f}")
-    assert score >= ppo.TARGETS["CartPole-v0"]
+@pytest.mark.parametrize("env_id", ["CartPole-v0", "LunarLander-v2", "Reacher-v4"])
+def test_acceptance(env_id):
+    """The course's check: train with the committed block, 100 episodes of val, the target."""
+    score = trained_score(env_id)
+    print(f"{env_id}: {score:.2f}")
+    assert score >= ppo.TARGETS[env_id]
 
 
 if __name__ == "__main__":

@@ -24,7 +24,6 @@ if __name__ == "__main__":
 
 import argparse  # noqa: E402
 import statistics  # noqa: E402
-import warnings  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
@@ -32,7 +31,8 @@ from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    atomic_path, fail, nonnegative_int, plot_curve, positive_float, positive_int, write_csv)
+    atomic_path, fail, nonnegative_int, plot_curve, positive_float, positive_int, record_gif,
+    seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
@@ -161,20 +161,6 @@ def first_above(rewards, target=TARGET):
     return next((t for t, r in enumerate(rewards) if r > target), None)
 
 
-def seed_list(text):
-    """argparse type: '0-19', '3' or '0,4,7' -> list of seeds."""
-    try:
-        seeds = []
-        for part in text.split(","):
-            low, _, high = part.partition("-")
-            seeds.extend(range(int(low), int(high or low) + 1))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a seed range like 0-19 or 0,4,7")
-    if not seeds or min(seeds) < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must name at least one seed, none negative")
-    return seeds
-
-
 def parse_args():
     parser = argparse.ArgumentParser(
         description="Natural Policy Gradient with random Fourier features on CartPole-v0 "
@@ -199,7 +185,12 @@ def parse_args():
     mode.add_argument("--seeds", type=seed_list, metavar="RANGE",
                       help="train once per seed (e.g. 0-19 or 0,4,7) and write every "
                            "iteration's reward to answers/npg_seeds.csv; saves no theta")
-    return parser.parse_args()
+    parser.add_argument("--record", metavar="PATH",
+                        help="with --eval: also save one episode of the policy as a GIF at PATH")
+    args = parser.parse_args()
+    if args.record and not args.eval:
+        parser.error("--record needs --eval")
+    return args
 
 
 def run_training(args):
@@ -265,12 +256,16 @@ def run_eval(args):
     verdict = "PASS" if np.mean(totals) > TARGET else "FAIL"
     print(f"{os.path.relpath(THETA_PATH)} on {EVAL_EPISODES} fresh {ENV_ID} episodes: "
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
+    if args.record:
+        def act(state):
+            probs = utils.compute_action_distribution(theta, utils.extract_features(state, 2))
+            return int(sample_actions(probs)[0])
+        total = record_gif(ENV_ID, act, args.record, seed=args.seed)
+        print(f"recorded one episode (total reward {total:.0f}) to {args.record}")
 
 
 def main():
     args = parse_args()
-    # The handout prescribes CartPole-v0; gymnasium's advice to move to v1 does not apply.
-    warnings.filterwarnings("ignore", message=".*CartPole-v0 is out of date")
     if args.eval:
         run_eval(args)
     elif args.seeds:

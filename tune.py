@@ -28,8 +28,8 @@ import optuna
 import yaml
 
 import ppo
-from common import atomic_path, fail, positive_int
-from experiments import parse_seeds, run_seed, summarize
+from common import atomic_path, fail, parse_seeds, positive_int
+from experiments import run_seed, summarize
 
 DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
 # Env steps one training run of a trial may use (the number of iterations follows from it).
@@ -66,9 +66,12 @@ def sample_config(trial, env_id, budget):
 
 def evaluate_trial(trial, env_id, config, seeds):
     """Run every seed; prune on the first seed's curve; store figures as user attributes."""
+    reported = set()
+
     def report_progress(metrics):
-        step = int(100 * metrics["iteration"] / config["epochs"])
-        if not math.isnan(metrics["mean_return"]):
+        step = int(100 * metrics["iteration"] / config["epochs"])  # percent of the budget
+        if step not in reported and not math.isnan(metrics["mean_return"]):
+            reported.add(step)
             trial.report(metrics["mean_return"], step)
             if trial.should_prune():
                 raise optuna.TrialPruned()
@@ -205,6 +208,7 @@ def main(argv=None):
                   f"median train {attrs.get('train_s_median', float('nan')):.1f} s")
         else:
             budget = args.budget or DEFAULT_BUDGET[args.env_id]
+            open_study(args.env_id, args.storage)  # tables made here: two workers making them at once collide
             shares = [args.num_trials // args.jobs + (i < args.num_trials % args.jobs) for i in range(args.jobs)]
             workers = [multiprocessing.Process(target=search_worker,
                                                args=(args.env_id, args.storage, n, seeds, budget))
