@@ -52,10 +52,19 @@ def write_csv(path, rows):
         writer.writerows(rows)
 
 
+def _cell(text):
+    if text == "":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def read_csv(path):
-    """Read a CSV written by `write_csv`; numbers come back as floats."""
+    """Read a CSV written by `write_csv`: numbers come back as floats, empty cells as None."""
     with open(path, newline="") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        return [{k: _cell(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def save_figure(fig, path):

@@ -1,20 +1,22 @@
 CartPole-v0:
-  epochs: 40
-  num_envs: 8
-  gamma: 0.99
-  gae_lambda: 0.95
+  epochs: 80
+  num_envs: 16
+  gamma: 0.995
+  gae_lambda: 0.98
   lr: 0.001
-  num_steps: 128
-  minibatch_size: 256
+  num_steps: 64
+  minibatch_size: 512
   clip_ratio: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   update_epochs: 10
   seed: 42
   anneal_lr: true
+  obs_norm: true
+  hidden_sizes: [128, 128]
 
 LunarLander-v2:
-  epochs: 150
+  epochs: 200
   num_envs: 16
   gamma: 0.999
   gae_lambda: 0.98
@@ -30,7 +32,7 @@ LunarLander-v2:
   obs_norm: true
 
 Reacher-v4:
-  epochs: 100
+  epochs: 150
   num_envs: 16
   gamma: 0.99
   gae_lambda: 0.95
@@ -86,6 +88,517 @@ tuning_record:
     train_s_median: 6.6
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.002, num_steps: 128, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+  - trial: 4
+    source: search
+    state: complete
+    score_mean: 40.08
+    scores: [37.84, 44.79, 37.6]
+    seeds_passed: 0
+    train_s_median: 5.3
+    config:
+      num_envs: 8
+      num_steps: 128
+      minibatch_size: 1024
+      update_epochs: 3
+      lr: 0.0001190688914045199
+      gamma: 0.99
+      gae_lambda: 0.99
+      clip_ratio: 0.2
+      ent_coef: 0.01
+      vf_coef: 1.0
+      max_grad_norm: 0.5
+      hidden_sizes: [64, 64]
+      anneal_lr: false
+      obs_norm: false
+      reward_scale: true
+      epochs: 58
+  - trial: 5
+    source: search
+    state: pruned
+    score_mean: 106.39
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 1024
+      minibatch_size: 1024
+      update_epochs: 9
+      lr: 0.004486255064018727
+      gamma: 0.999
+      gae_lambda: 0.99
+      clip_ratio: 0.3
+      ent_coef: 0.02
+      vf_coef: 0.25
+      max_grad_norm: 0.5
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      obs_norm: false
+      reward_scale: false
+      epochs: 14
+  - trial: 6
+    source: search
+    state: pruned
+    score_mean: 66.29
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 8
+      num_steps: 512
+      minibatch_size: 1024
+      update_epochs: 5
+      lr: 0.00420655804607575
+      gamma: 0.995
+      gae_lambda: 0.95
+      clip_ratio: 0.2
+      ent_coef: 0.005
+      vf_coef: 1.0
+      max_grad_norm: 1.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: false
+      reward_scale: false
+      epochs: 14
+  - trial: 7
+    source: search
+    state: pruned
+    score_mean: 40.42
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 8
+      num_steps: 256
+      minibatch_size: 1024
+      update_epochs: 13
+      lr: 0.0002312403265977576
+      gamma: 0.99
+      gae_lambda: 0.99
+      clip_ratio: 0.1
+      ent_coef: 0.02
+      vf_coef: 1.0
+      max_grad_norm: 1.0
+      hidden_sizes: [64, 64]
+      anneal_lr: true
+      obs_norm: false
+      reward_scale: false
+      epochs: 29
+  - trial: 8
+    source: search
+    state: pruned
+    score_mean: 84.69
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 32
+      num_steps: 64
+      minibatch_size: 512
+      update_epochs: 15
+      lr: 0.0012157212922072767
+      gamma: 0.98
+      gae_lambda: 0.98
+      clip_ratio: 0.3
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [128, 128]
+      anneal_lr: true
+      obs_norm: true
+      reward_scale: true
+      epochs: 29
+  - trial: 9
+    source: search
+    state: pruned
+    score_mean: 20.41
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 16
+      num_steps: 1024
+      minibatch_size: 128
+      update_epochs: 9
+      lr: 0.0006759038723954967
+      gamma: 0.999
+      gae_lambda: 0.9
+      clip_ratio: 0.1
+      ent_coef: 0.001
+      vf_coef: 0.25
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: true
+      obs_norm: true
+      reward_scale: true
+      epochs: 3
+  - trial: 10
+    source: search
+    state: complete
+    score_mean: 200.0
+    scores: [200.0, 200.0, 200.0]
+    seeds_passed: 3
+    train_s_median: 25.4
+    config:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 12
+      lr: 0.0008463342125500259
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 117
+  - trial: 11
+    source: search
+    state: pruned
+    score_mean: 169.04
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 12
+      lr: 0.000837076954856182
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 117
+  - trial: 12
+    source: search
+    state: pruned
+    score_mean: 168.62
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 11
+      lr: 0.00039281889478159703
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 117
+  - trial: 13
+    source: search
+    state: pruned
+    score_mean: 82.38
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 16
+      num_steps: 256
+      minibatch_size: 4096
+      update_epochs: 7
+      lr: 0.0016709181202681788
+      gamma: 0.98
+      gae_lambda: 0.9
+      clip_ratio: 0.2
+      ent_coef: 0.001
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 14
+  - trial: 14
+    source: search
+    state: pruned
+    score_mean: 64.69
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 32
+      num_steps: 64
+      minibatch_size: 2048
+      update_epochs: 15
+      lr: 0.0023264048365881466
+      gamma: 0.995
+      gae_lambda: 0.95
+      clip_ratio: 0.1
+      ent_coef: 0.005
+      vf_coef: 0.5
+      max_grad_norm: 0.5
+      hidden_sizes: [64, 64]
+      anneal_lr: true
+      obs_norm: true
+      reward_scale: true
+      epochs: 29
+  - trial: 15
+    source: search
+    state: pruned
+    score_mean: 140.69
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 512
+      minibatch_size: 256
+      update_epochs: 10
+      lr: 0.0004079221482292233
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.3
+      ent_coef: 0.01
+      vf_coef: 0.25
+      max_grad_norm: 1.0
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 29
+  - trial: 16
+    source: search
+    state: pruned
+    score_mean: 130.56
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 512
+      update_epochs: 7
+      lr: 0.00011385982960686748
+      gamma: 0.98
+      gae_lambda: 0.98
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 117
+  - trial: 17
+    source: search
+    state: pruned
+    score_mean: 63.58
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 32
+      num_steps: 128
+      minibatch_size: 512
+      update_epochs: 13
+      lr: 0.00026889890817843653
+      gamma: 0.99
+      gae_lambda: 0.9
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: true
+      obs_norm: false
+      reward_scale: true
+      epochs: 14
+  - trial: 18
+    source: search
+    state: pruned
+    score_mean: 32.21
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 16
+      num_steps: 512
+      minibatch_size: 4096
+      update_epochs: 8
+      lr: 0.002758355266295676
+      gamma: 0.999
+      gae_lambda: 0.95
+      clip_ratio: 0.1
+      ent_coef: 0.001
+      vf_coef: 0.25
+      max_grad_norm: 0.5
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 7
+  - trial: 19
+    source: search
+    state: pruned
+    score_mean: 194.16
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 64
+      minibatch_size: 128
+      update_epochs: 5
+      lr: 0.0007636300710922098
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.3
+      ent_coef: 0.01
+      vf_coef: 1.0
+      max_grad_norm: 1.0
+      hidden_sizes: [64, 64]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 234
+  - trial: 20
+    source: search
+    state: pruned
+    score_mean: 111.47
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 4
+      num_steps: 1024
+      minibatch_size: 256
+      update_epochs: 13
+      lr: 0.0013880831613016407
+      gamma: 0.995
+      gae_lambda: 0.98
+      clip_ratio: 0.2
+      ent_coef: 0.02
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: true
+      obs_norm: false
+      reward_scale: true
+      epochs: 14
+  - trial: 21
+    source: search
+    state: pruned
+    score_mean: 95.51
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 8
+      num_steps: 256
+      minibatch_size: 256
+      update_epochs: 11
+      lr: 0.0005270894156648157
+      gamma: 0.999
+      gae_lambda: 0.99
+      clip_ratio: 0.1
+      ent_coef: 0.005
+      vf_coef: 0.5
+      max_grad_norm: 5.0
+      hidden_sizes: [64, 64]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 29
+  - trial: 22
+    source: search
+    state: pruned
+    score_mean: 123.1
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 16
+      num_steps: 128
+      minibatch_size: 128
+      update_epochs: 14
+      lr: 0.00021590211927190536
+      gamma: 0.99
+      gae_lambda: 0.95
+      clip_ratio: 0.3
+      ent_coef: 0.0
+      vf_coef: 0.25
+      max_grad_norm: 1.0
+      hidden_sizes: [128, 128]
+      anneal_lr: true
+      obs_norm: false
+      reward_scale: true
+      epochs: 29
+  - trial: 23
+    source: search
+    state: pruned
+    score_mean: 40.17
+    scores: null
+    seeds_passed: null
+    train_s_median: null
+    config:
+      num_envs: 32
+      num_steps: 128
+      minibatch_size: 4096
+      update_epochs: 3
+      lr: 0.0010041436297148327
+      gamma: 0.98
+      gae_lambda: 0.9
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 1.0
+      max_grad_norm: 0.5
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: true
+      reward_scale: false
+      epochs: 14
+  - trial: 24
+    source: given
+    state: complete
+    score_mean: 197.87
+    scores: [195.19, 200.0, 200.0, 200.0, 199.64, 183.99, 200.0, 200.0, 199.93, 199.91]
+    seeds_passed: 9
+    train_s_median: 6.3
+    config: {epochs: 80, num_envs: 16, gamma: 0.995, gae_lambda: 0.98, lr: 0.001, num_steps: 64, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true}
+  - trial: 25
+    source: given
+    state: complete
+    score_mean: 199.14
+    scores: [197.66, 199.91, 196.24, 197.62, 200.0, 200.0, 200.0, 200.0, 200.0, 200.0]
+    seeds_passed: 10
+    train_s_median: 8.8
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
   LunarLander-v2:
   - trial: 1
     source: given
@@ -96,3 +609,23 @@ tuning_record:
     train_s_median: 69.1
     config: {epochs: 150, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 2
+    source: given
+    state: complete
+    score_mean: 250.52
+    scores: [246.1, 244.91, 226.68, 273.31, 261.61]
+    seeds_passed: 5
+    train_s_median: 84.7
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  Reacher-v4:
+  - trial: 0
+    source: given
+    state: complete
+    score_mean: -4.51
+    scores: [-4.33, -5.01, -4.24, -4.61, -4.38]
+    seeds_passed: 5
+    train_s_median: 110.9
+    config: {epochs: 100, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}

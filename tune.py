@@ -64,8 +64,24 @@ def sample_config(trial, env_id, budget):
     return config
 
 
+def trial_attributes(config, runs, source):
+    """What the record keeps of a trial: its config, per-seed scores and training time."""
+    summary = summarize(runs)
+    return {"config": config, "source": source, "scores": [round(r["score"], 2) for r in runs],
+            **{key: summary[key] for key in ("train_s_median", "score_min", "passed", "steps_to_target_median")}}
+
+
+def run_seeds(env_id, config, seeds, callback=None, label=""):
+    """run_seed over seeds; `callback` (pruning) watches the first seed's learning curve."""
+    runs = []
+    for i, seed in enumerate(seeds):
+        runs.append(run_seed(env_id, config, seed, callback=callback if i == 0 else None))
+        print(f"  {label}seed {seed}: score {runs[-1]['score']:.2f}, {runs[-1]['train_s']:.1f} s", flush=True)
+    return runs
+
+
 def evaluate_trial(trial, env_id, config, seeds):
-    """Run every seed; prune on the first seed's curve; store figures as user attributes."""
+    """A search trial: run every seed, pruning on the first seed's curve."""
     reported = set()
 
     def report_progress(metrics):
@@ -76,16 +92,17 @@ def evaluate_trial(trial, env_id, config, seeds):
             if trial.should_prune():
                 raise optuna.TrialPruned()
 
-    runs = []
-    for i, seed in enumerate(seeds):
-        runs.append(run_seed(env_id, config, seed, callback=report_progress if i == 0 else None))
-        print(f"  trial {trial.number} seed {seed}: score {runs[-1]['score']:.2f}, "
-              f"{runs[-1]['train_s']:.1f} s", flush=True)
-    summary = summarize(runs)
-    trial.set_user_attr("scores", [round(r["score"], 2) for r in runs])
-    for key in ("train_s_median", "score_min", "passed", "steps_to_target_median"):
-        trial.set_user_attr(key, summary[key])
-    return summary["score_mean"]
+    runs = run_seeds(env_id, config, seeds, report_progress, label=f"trial {trial.number} ")
+    for key, value in trial_attributes(config, runs, "search").items():
+        trial.set_user_attr(key, value)
+    return summarize(runs)["score_mean"]
+
+
+def record_runs(env_id, storage, config, runs, source):
+    """Add finished runs of a config chosen by hand (not by the sampler) to the study."""
+    study = open_study(env_id, storage)
+    study.add_trial(optuna.trial.create_trial(
+        value=summarize(runs)["score_mean"], user_attrs=trial_attributes(config, runs, source)))
 
 
 def open_study(env_id, storage):
@@ -111,21 +128,13 @@ def search_worker(env_id, storage, num_trials, seeds, budget):
 
 
 def try_config(env_id, storage, overrides, seeds, config_path=ppo.DEFAULT_CONFIG):
-    """Score the committed block with `overrides` applied, and record it as a trial."""
+    """Score the committed block with `overrides` applied (every seed, never pruned); record it."""
     config = ppo.load_hyperparameters(env_id, config_path)
     config.pop("seed", None)
     config.update(overrides)
-    study = open_study(env_id, storage)
-    trial = study.ask()
-    trial.set_user_attr("config", config)
-    trial.set_user_attr("source", "given")
-    try:
-        value = evaluate_trial(trial, env_id, config, seeds)
-    except optuna.TrialPruned:  # a given config is judged whole, never pruned
-        value = None
-    study.tell(trial, value, state=optuna.trial.TrialState.COMPLETE if value is not None
-               else optuna.trial.TrialState.PRUNED)
-    return value, trial.user_attrs
+    runs = run_seeds(env_id, config, seeds)
+    record_runs(env_id, storage, config, runs, "given")
+    return config, summarize(runs), [round(r["score"], 2) for r in runs]
 
 
 def parse_overrides(pairs):
@@ -203,9 +212,10 @@ def main(argv=None):
             print(f"tuning record written: {write_record(args.storage, args.config)} trials per env")
             return 0
         if args.given:
-            value, attrs = try_config(args.env_id, args.storage, parse_overrides(args.given), seeds, args.config)
-            print(f"{args.env_id} {attrs['config']}: score {value}, per seed {attrs.get('scores')}, "
-                  f"median train {attrs.get('train_s_median', float('nan')):.1f} s")
+            config, summary, scores = try_config(args.env_id, args.storage, parse_overrides(args.given),
+                                                 seeds, args.config)
+            print(f"{args.env_id} {config}: score {summary['score_mean']:.2f}, per seed {scores}, "
+                  f"median train {summary['train_s_median']:.1f} s")
         else:
             budget = args.budget or DEFAULT_BUDGET[args.env_id]
             open_study(args.env_id, args.storage)  # tables made here: two workers making them at once collide
