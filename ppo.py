@@ -24,7 +24,7 @@ import torch.nn as nn
 import yaml
 from tqdm import tqdm
 
-from common import atomic_path, fail, plot_curve, record_gif, write_csv
+from common import atomic_path, fail, plot_curve, positive_int, record_gif, write_csv
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
@@ -444,7 +444,7 @@ def parse_args(argv):
     parser.add_argument("--out", default="learned_policy", help="folder for <env>/model.pt, metrics.csv, plot")
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
-    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes (with --eval)")
+    parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
     parser.add_argument("--eval_seed", type=int, default=2025, help="seed of the evaluation episodes")
     parser.add_argument("--record", metavar="PATH", help="with --eval: also save one episode as a GIF at PATH")
     parser.add_argument("--no_progress", action="store_true", help="hide the progress bar")
@@ -489,8 +489,6 @@ def main(argv=None):
     args = parse_args(argv)
     try:
         check_env_id(args.env)
-        if args.episodes < 1:
-            raise ValueError("--episodes must be at least 1")
         return run_evaluation(args) if args.eval else run_training(args)
     except ValueError as exc:
         message = str(exc)

@@ -1,7 +1,7 @@
 """Regenerate every committed artefact: trained agents, their logs, plots and GIFs.
 
     python reproduce.py              # everything, in order (about 6 minutes on 2 cores)
-    python reproduce.py --only ppo   # one part: npg, ppo
+    python reproduce.py --only ppo   # one part: npg, ppo, report
 
 Each step is one of the project's own commands, printed before it runs, so any single artefact
 can be remade by hand with the line shown.
@@ -22,12 +22,13 @@ STEPS = {
         f"ppo.py --env {env}",
         f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif",
     )],
+    "report": ["make_report.py"],
 }
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--only", choices=sorted(STEPS), action="append",
+    parser.add_argument("--only", choices=list(STEPS), action="append",
                         help="run only this part (repeatable); default: all, in order")
     args = parser.parse_args(argv)
     parts = args.only or list(STEPS)

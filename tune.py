@@ -153,11 +153,16 @@ def record_rows(study):
         if trial.state not in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED):
             continue
         attrs = trial.user_attrs
+        pruned = trial.state == optuna.trial.TrialState.PRUNED
         rows.append({
             "trial": trial.number,
             "source": attrs.get("source", "search"),
             "state": trial.state.name.lower(),
-            "score_mean": None if trial.value is None else round(trial.value, 2),
+            # A pruned trial has no evaluation score; keep where its learning curve stood.
+            "score_mean": None if pruned or trial.value is None else round(trial.value, 2),
+            "pruned_at": ({"percent_of_budget": max(trial.intermediate_values),
+                           "mean_return": round(trial.intermediate_values[max(trial.intermediate_values)], 2)}
+                          if pruned and trial.intermediate_values else None),
             "scores": attrs.get("scores"),
             "seeds_passed": attrs.get("passed"),
             "train_s_median": None if "train_s_median" not in attrs else round(attrs["train_s_median"], 1),

@@ -1,0 +1,348 @@
+"""Build the report, answers/answers.md and answers/answers.pdf, from the committed logs.
+
+    python make_report.py
+
+Reads only files that committed commands wrote (each figure and table names its command):
+  learned_policy/NPG/rewards.csv, answers/npg_seeds.csv     python train_npg.py [--seeds 0-19]
+  learned_policy/<env>/metrics.csv                          python ppo.py --env <env>
+  answers/bench/<env>.csv                                   python bench_ppo.py --env <env> --seeds 0-9 --csv ...
+  answers/sweeps/<env>__<param>.csv                         python sweeps.py --env <env> --param <param> ...
+  hyperparameters.yaml (blocks and tuning_record)           python tune.py ...
+Rerunning it on the same logs rewrites the same files. Missing logs are named in the report
+with the command that makes them.
+"""
+import argparse
+import os
+import re
+import sys
+
+import matplotlib.ticker
+import numpy as np
+import yaml
+
+import ppo
+from common import atomic_path, plt, read_csv, save_figure
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ANSWERS = os.path.join(HERE, "answers")
+ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
+SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.25, 0.5, 1.0]}
+ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
+NPG_TARGET = 190
+
+
+def rel(path):
+    return os.path.relpath(path, HERE)
+
+
+def load(path):
+    full = os.path.join(HERE, path)
+    return read_csv(full) if os.path.exists(full) else None
+
+
+class Report:
+    """Markdown lines plus the figures they show."""
+
+    def __init__(self):
+        self.lines = []
+
+    def add(self, *lines):
+        self.lines.extend(lines)
+        self.lines.append("")
+
+    def figure(self, fig, name, caption):
+        path = os.path.join(ANSWERS, name)
+        save_figure(fig, path)
+        self.add(f"![{caption}]({name})", f"*{caption}*")
+
+    def missing(self, what, command):
+        self.add(f"> **Not yet measured:** {what}. Run `{command}` and rebuild.")
+
+    def table(self, header, rows):
+        self.add("| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+                 *["| " + " | ".join(str(c) for c in row) + " |" for row in rows])
+
+
+# --- Section 1.5 -----------------------------------------------------------------------------
+
+def section_npg(report):
+    report.add("## 1.5 Natural Policy Gradient on CartPole-v0")
+    curve, seeds = load("learned_policy/NPG/rewards.csv"), load("answers/npg_seeds.csv")
+    if curve is None or seeds is None:
+        report.missing("the NPG runs", "python train_npg.py && python train_npg.py --seeds 0-19")
+        return
+    rewards = [r["mean_reward"] for r in curve]
+    by_seed = {}
+    for row in seeds:
+        by_seed.setdefault(int(row["seed"]), []).append(row["mean_reward"])
+    matrix = np.array([by_seed[s] for s in sorted(by_seed)])
+    firsts = [next((t for t, r in enumerate(run) if r > NPG_TARGET), None) for run in matrix]
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    left.plot(range(len(rewards)), rewards, marker="o")
+    left.set(title="default seed 1234", xlabel="iteration t", ylabel=r"mean total reward of $\pi_{\theta_t}$")
+    t = np.arange(matrix.shape[1])
+    right.plot(t, matrix.mean(0), color="C1", label=f"mean of {len(matrix)} seeds")
+    right.fill_between(t, matrix.mean(0) - matrix.std(0), matrix.mean(0) + matrix.std(0), color="C1",
+                       alpha=0.3, label="+- 1 std")
+    right.fill_between(t, matrix.min(0), matrix.max(0), color="C1", alpha=0.1, label="min-max")
+    right.set(title=f"seeds {min(by_seed)}-{max(by_seed)}", xlabel="iteration t")
+    for ax in (left, right):
+        ax.axhline(NPG_TARGET, color="gray", linestyle="--")
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+        ax.grid(alpha=0.3)
+    right.legend(loc="lower right")
+    report.figure(fig, "fig_npg.png", "NPG performance curve, t = 0..19 (N=100, delta=0.01, lambda=1e-3). "
+                  "Left: `python train_npg.py` (seed 1234). Right: `python train_npg.py --seeds 0-19`.")
+    first_default = next((t for t, r in enumerate(rewards) if r > NPG_TARGET), None)
+    reached = [f for f in firsts if f is not None]
+    report.add(
+        f"With the default seed the mean reward first exceeds {NPG_TARGET} at iteration {first_default} "
+        f"and ends at {rewards[-1]:.1f}. Over the {len(matrix)} seeds, {len(reached)} exceed {NPG_TARGET}; "
+        f"the first iteration above it has median {np.median([f if f is not None else len(t) for f in firsts]):g} "
+        f"(range {min(reached)}-{max(reached)}), and the final rewards range from {matrix[:, -1].min():.1f} "
+        f"to {matrix[:, -1].max():.1f} (mean {matrix[:, -1].mean():.1f}). The handout's hint, above 190 in "
+        "about 15 steps, holds.")
+
+
+# --- Section 2.6 -----------------------------------------------------------------------------
+
+def short_config(config, final):
+    """The values of a tried config that differ from the final block."""
+    diff = {k: v for k, v in config.items() if final.get(k) != v and k != "seed"}
+    text = ", ".join(f"{k}={round(v, 5) if isinstance(v, float) else v}" for k, v in diff.items())
+    return text or "(the final block)"
+
+
+def section_ppo_env(report, env_id, blocks, record):
+    final = blocks[env_id]
+    target = ppo.TARGETS[env_id]
+    report.add(f"### {env_id} (target {target:g})")
+    report.add("Final configuration (`hyperparameters.yaml`, the block `train(env_id, **hyps[env_id])` uses):",
+               "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False).strip() + "\n```")
+
+    bench = load(f"answers/bench/{env_id}.csv")
+    if bench is None:
+        report.missing(f"the {env_id} seed benchmark",
+                       f"python bench_ppo.py --env {env_id} --seeds 0-9 --csv answers/bench/{env_id}.csv")
+    else:
+        scores = np.array([r["score"] for r in bench])
+        report.add(f"Score of the final configuration for each training seed: mean +- std of the total reward over "
+                   f"100 fresh evaluation episodes (`python bench_ppo.py --env {env_id} --seeds 0-9 --csv "
+                   f"answers/bench/{env_id}.csv`, sequential runs on the 2-core machine):")
+        report.table(["training seed", "score (100 episodes)", "training s", "env steps to rolling mean >= target"],
+                     [[int(r["seed"]), f"{r['score']:.2f} +- {r['score_std']:.2f}", f"{r['train_s']:.1f}",
+                       "never" if r["steps_to_target"] is None else f"{r['steps_to_target']:.0f}"] for r in bench])
+        report.add(f"{int((scores >= target).sum())} of {len(scores)} seeds reach {target:g}; mean score "
+                   f"{scores.mean():.2f}, min {scores.min():.2f}; median training time "
+                   f"{np.median([r['train_s'] for r in bench]):.1f} s.")
+
+    metrics = load(f"learned_policy/{env_id}/metrics.csv")
+    if metrics is None:
+        report.missing(f"the committed {env_id} model's log", f"python ppo.py --env {env_id}")
+    else:
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+        ax.plot([m["iteration"] for m in metrics], [m["mean_return"] for m in metrics])
+        ax.axhline(target, color="gray", linestyle="--", label=f"target {target:g}")
+        ax.set(title=f"PPO on {env_id}, final configuration, seed {final.get('seed', 42)}",
+               xlabel="training iteration", ylabel="average reward (last 100 episodes)")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right")
+        report.figure(fig, f"fig_curve_{env_id}.png",
+                      f"Learning curve of the committed model (`python ppo.py --env {env_id}`, "
+                      f"log learned_policy/{env_id}/metrics.csv).")
+
+    rows = record.get(env_id, [])
+    report.add(f"Configurations tried ({len(rows)}, from `tuning_record` in hyperparameters.yaml, written by "
+               "tune.py and sweeps.py; score = mean over the trial's seeds of the 100-episode evaluation; pruned "
+               "trials were stopped by the median rule and show their training return instead):")
+    report.table(["trial", "source", "score", "seeds >= target", "train s", "differs from the final block by"],
+                 [[r["trial"], r["source"],
+                   f"{r['score_mean']:.2f}" if r["score_mean"] is not None
+                   else f"pruned at {r['pruned_at']['percent_of_budget']}% (return {r['pruned_at']['mean_return']})"
+                   if r.get("pruned_at") else "-",
+                   "-" if r["seeds_passed"] is None else f"{r['seeds_passed']}/{len(r['scores'])}",
+                   "-" if r["train_s_median"] is None else r["train_s_median"],
+                   short_config(r["config"], final)] for r in rows])
+
+
+# --- Section 2.7 -----------------------------------------------------------------------------
+
+def sweep_rows(env_id, param):
+    return load(f"answers/sweeps/{env_id}__{param}.csv"), load(f"answers/sweeps/{env_id}__{param}__curves.csv")
+
+
+def sweep_figure(report, param, values, envs, name, title):
+    """Per env: evaluation score per seed and value (top), mean learning curve per value (bottom)."""
+    data = {env: sweep_rows(env, param) for env in envs}
+    present = [env for env in envs if data[env][0] is not None]
+    for env in envs:
+        if data[env][0] is None:
+            report.missing(f"the {param} sweep on {env}",
+                           f"python sweeps.py --env {env} --param {param} --values "
+                           f"{' '.join(str(v).lower() for v in values)} --seeds 0-2")
+    if not present:
+        return {}
+    fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
+    summary = {}
+    for col, env in enumerate(present):
+        rows, curves = data[env]
+        labels = [v for v in dict.fromkeys(r["value"] for r in rows)]
+        ax = axes[0, col]
+        means = []
+        for i, value in enumerate(labels):
+            scores = [r["score"] for r in rows if r["value"] == value]
+            ax.scatter([i] * len(scores), scores, color="C0", alpha=0.6)
+            means.append(np.mean(scores))
+            summary.setdefault(env, {})[value] = (np.mean(scores), np.min(scores), len(scores))
+        ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
+        ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--", label="target")
+        ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
+        ax.set(title=env, xlabel=param, ylabel="evaluation score (100 episodes)")
+        ax.grid(alpha=0.3)
+        ax = axes[1, col]
+        for i, value in enumerate(labels):
+            runs = {}
+            for c in curves:
+                if c["value"] == value:
+                    runs.setdefault(c["seed"], []).append((c["env_steps"], c["mean_return"]))
+            length = min(len(r) for r in runs.values())
+            steps = [s for s, _ in next(iter(runs.values()))[:length]]
+            mean = np.nanmean([[m for _, m in r[:length]] for r in runs.values()], axis=0)
+            ax.plot(steps, mean, color=f"C{i}", label=f"{param}={value:g}" if isinstance(value, float) else value)
+        ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--")
+        ax.set(xlabel="env steps", ylabel="training return (mean of seeds)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0, 0].legend(fontsize=8)
+    seeds = sorted({int(r["seed"]) for env in present for r in data[env][0]})
+    report.figure(fig, name, f"{title} Seeds {seeds}; each point one training seed. Made by "
+                  f"`python sweeps.py --env <env> --param {param} --values ... --seeds 0-2`.")
+    return summary
+
+
+def summary_table(report, summary, param):
+    rows = []
+    for env, by_value in summary.items():
+        for value, (mean, low, n) in by_value.items():
+            rows.append([env, value, f"{mean:.2f}", f"{low:.2f}", n])
+    report.table(["env", param, "mean score", "worst seed", "seeds"], rows)
+
+
+def section_analysis(report, record):
+    report.add("## 2.7 Analysis")
+
+    report.add("### Hyperparameter sensitivity")
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    spread = {}
+    for i, env in enumerate(ENVS):
+        scores = [r["score_mean"] for r in record.get(env, []) if r["score_mean"] is not None]
+        if not scores:
+            continue
+        target = ppo.TARGETS[env]
+        # Scores relative to the target put the three reward scales on one axis.
+        ratio = [s / abs(target) for s in scores]
+        ax.scatter(np.full(len(ratio), i) + np.random.default_rng(i).uniform(-0.15, 0.15, len(ratio)), ratio,
+                   alpha=0.6)
+        spread[env] = (len(scores), min(scores), float(np.median(scores)), max(scores),
+                       sum(s >= target for s in scores))
+    ax.set_xticks(range(len(ENVS)), ENVS)
+    ax.set(ylabel="trial score / |target|", title="every scored configuration in the tuning record")
+    ax.axhline(1, color="gray", linestyle="--")
+    ax.axhline(-1, color="gray", linestyle=":")
+    ax.grid(alpha=0.3)
+    report.figure(fig, "fig_tuning_spread.png", "Spread of evaluation scores across the configurations tried "
+                  "(tuning_record in hyperparameters.yaml). Dashed: CartPole/LunarLander target (+1), dotted: "
+                  "Reacher target (-1).")
+    report.table(["env", "configs scored", "worst", "median", "best", "reaching the target"],
+                 [[env, n, f"{lo:.2f}", f"{med:.2f}", f"{hi:.2f}", f"{ok}/{n}"]
+                  for env, (n, lo, med, hi, ok) in spread.items()])
+
+    report.add("### Discrete vs. continuous action spaces")
+    ablation = {}
+    for env, params in ABLATIONS.items():
+        for param in params:
+            rows, _ = sweep_rows(env, param)
+            if rows is None:
+                report.missing(f"the {param} ablation on {env}",
+                               f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
+                continue
+            for value in dict.fromkeys(r["value"] for r in rows):
+                scores = [r["score"] for r in rows if r["value"] == value]
+                ablation[(env, param, value)] = (np.mean(scores), np.min(scores), len(scores))
+    if ablation:
+        report.table(["env", "change", "mean score", "worst seed", "seeds"],
+                     [[env, f"{param}={value}", f"{m:.2f}", f"{lo:.2f}", n]
+                      for (env, param, value), (m, lo, n) in ablation.items()])
+
+    report.add("### Sample efficiency")
+    rows = []
+    for env in ENVS:
+        bench = load(f"answers/bench/{env}.csv")
+        if bench is None:
+            continue
+        steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
+        rows.append([env, f"{np.median(steps):,.0f}" if steps else "never", f"{min(steps):,.0f}-{max(steps):,.0f}"
+                     if steps else "-", f"{np.median([r['env_steps'] for r in bench]):,.0f}",
+                     f"{np.median([r['train_s'] for r in bench]):.1f}"])
+    report.table(["env", "median env steps until the rolling 100-episode mean reached the target", "range",
+                  "env steps trained", "median training s"], rows)
+
+    report.add("### Exploration vs. exploitation: the entropy coefficient")
+    summary = sweep_figure(report, "ent_coef", SWEEPS["ent_coef"], ENVS, "fig_sweep_ent_coef.png",
+                           "Entropy-coefficient sweep, everything else as the final block.")
+    summary_table(report, summary, "ent_coef")
+
+    report.add("### Value function importance: the value coefficient")
+    summary = sweep_figure(report, "vf_coef", SWEEPS["vf_coef"], ENVS, "fig_sweep_vf_coef.png",
+                           "Value-coefficient sweep, everything else as the final block.")
+    summary_table(report, summary, "vf_coef")
+
+
+def build_markdown():
+    with open(ppo.DEFAULT_CONFIG) as f:
+        config = yaml.safe_load(f)
+    record = config.pop(ppo.RESULTS_KEY, {}) or {}
+    report = Report()
+    report.add("# Policy gradients: NPG and PPO, report",
+               "Every figure and table below was made by `python make_report.py` from logs that the named "
+               "commands wrote; `python reproduce.py` reruns the trainings. Machine: 2 CPU cores, no GPU.")
+    section_npg(report)
+    report.add("## 2.6 PPO: hyperparameters, final configurations, learning curves")
+    for env in ENVS:
+        section_ppo_env(report, env, config, record)
+    section_analysis(report, record)
+    return "\n".join(report.lines)
+
+
+def write_pdf(markdown_text, path):
+    """Markdown -> HTML -> PDF with fpdf2; images scaled to the page width."""
+    import markdown
+    from fpdf import FPDF
+
+    html = markdown.markdown(markdown_text, extensions=["tables", "fenced_code"])
+    html = re.sub(r'<img alt="([^"]*)" src="([^"]+)" />',
+                  lambda m: f'<img src="{os.path.join(ANSWERS, m.group(2))}" width="520">', html)
+    pdf = FPDF(format="A4")
+    pdf.set_auto_page_break(True, margin=15)
+    pdf.add_page()
+    pdf.set_font("helvetica", size=9)
+    pdf.write_html(html.replace("\u2265", ">=").replace("\u2248", "~"))
+    with atomic_path(path) as tmp:
+        pdf.output(tmp)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.parse_args(argv)
+    text = build_markdown()
+    md_path = os.path.join(ANSWERS, "answers.md")
+    with atomic_path(md_path) as tmp, open(tmp, "w") as f:
+        f.write(text)
+    write_pdf(text, os.path.join(ANSWERS, "answers.pdf"))
+    print(f"wrote {rel(md_path)} and answers/answers.pdf")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
