@@ -18,6 +18,12 @@ matplotlib.use("Agg")  # never open a window: the scripts run on headless machin
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
+# Headless rendering for GIFs: MuJoCo reads MUJOCO_GL when it is first imported, so it is set
+# here, before any env exists; pygame (CartPole, LunarLander) draws into a dummy video driver.
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+
 # The handout pins CartPole-v0; gymnasium's nudge towards v1 would only add noise to every run.
 warnings.filterwarnings("ignore", message=r".*CartPole-v0 is out of date")
 
@@ -91,16 +97,13 @@ def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
 def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2):
     """Run one episode of `act` (observation -> action) on env_id and save it as a GIF.
 
-    Renders off-screen (rgb_array); MuJoCo needs EGL when there is no display. Every
+    Renders off-screen (rgb_array; see the headless settings at the top of this module). Every
     `frame_skip`-th frame at 1/`shrink` resolution keeps the file small. Returns the episode's
     total reward.
     """
     import gymnasium as gym
     import imageio
 
-    if not os.environ.get("DISPLAY"):
-        os.environ.setdefault("MUJOCO_GL", "egl")
-        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # pygame (CartPole) draws off-screen
     env = gym.make(env_id, render_mode="rgb_array")
     obs, _ = env.reset(seed=seed)
     frames, total = [env.render()], 0.0

@@ -229,6 +229,30 @@ def summary_table(report, summary, param):
     report.table(["env", param, "mean score", "worst seed", "seeds"], rows)
 
 
+def ablation_rows(report):
+    """Each ablation's runs beside the final block's runs on the same training seeds.
+
+    The final block's runs come from the seed benchmark: a run is fixed by its config and seed,
+    so training them again for the ablation would only repeat those numbers.
+    """
+    table = []
+    for env, params in ABLATIONS.items():
+        bench = load(f"answers/bench/{env}.csv")
+        for param in params:
+            rows, _ = sweep_rows(env, param)
+            if rows is None or bench is None:
+                report.missing(f"the {param} ablation on {env}",
+                               f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
+                continue
+            seeds = {r["seed"] for r in rows}
+            base = [r["score"] for r in bench if int(r["seed"]) in seeds]
+            table.append([env, "none (final block)", f"{np.mean(base):.2f}", f"{np.min(base):.2f}", len(base)])
+            for value in dict.fromkeys(r["value"] for r in rows):
+                scores = [r["score"] for r in rows if r["value"] == value]
+                table.append([env, f"{param}={value}", f"{np.mean(scores):.2f}", f"{np.min(scores):.2f}", len(scores)])
+    return table
+
+
 def section_analysis(report, record):
     report.add("## 2.7 Analysis")
 
@@ -259,21 +283,8 @@ def section_analysis(report, record):
                   for env, (n, lo, med, hi, ok) in spread.items()])
 
     report.add("### Discrete vs. continuous action spaces")
-    ablation = {}
-    for env, params in ABLATIONS.items():
-        for param in params:
-            rows, _ = sweep_rows(env, param)
-            if rows is None:
-                report.missing(f"the {param} ablation on {env}",
-                               f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
-                continue
-            for value in dict.fromkeys(r["value"] for r in rows):
-                scores = [r["score"] for r in rows if r["value"] == value]
-                ablation[(env, param, value)] = (np.mean(scores), np.min(scores), len(scores))
-    if ablation:
-        report.table(["env", "change", "mean score", "worst seed", "seeds"],
-                     [[env, f"{param}={value}", f"{m:.2f}", f"{lo:.2f}", n]
-                      for (env, param, value), (m, lo, n) in ablation.items()])
+    report.table(["env", "change from the final block", "mean score", "worst seed", "seeds"],
+                 ablation_rows(report))
 
     report.add("### Sample efficiency")
     rows = []
