@@ -119,7 +119,8 @@ def section_ppo_env(report, env_id, blocks, record):
     target = ppo.TARGETS[env_id]
     report.add(f"### {env_id} (target {target:g})")
     report.add("Final configuration (`hyperparameters.yaml`, the block `train(env_id, **hyps[env_id])` uses):",
-               "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False).strip() + "\n```")
+               "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False, default_flow_style=None).strip()
+               + "\n```")
 
     bench = load(f"answers/bench/{env_id}.csv")
     if bench is None:
@@ -310,6 +311,39 @@ def section_analysis(report, record):
     summary_table(report, summary, "vf_coef")
 
 
+def results_table():
+    """The README's results table, from the seed benchmarks."""
+    lines = ["| env | target | score over training seeds 0-9 (100 episodes each) | seeds at target | "
+             "median training time | median env steps to target |", "|---|---|---|---|---|---|"]
+    for env in ENVS:
+        bench = load(f"answers/bench/{env}.csv")
+        if bench is None:
+            lines.append(f"| {env} | {ppo.TARGETS[env]:g} | not measured yet | | | |")
+            continue
+        scores = np.array([r["score"] for r in bench])
+        steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
+        to_target = f"{np.median(steps):,.0f}" if steps else "never"
+        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | mean {scores.mean():.2f}, min {scores.min():.2f} | "
+                     f"{int((scores >= ppo.TARGETS[env]).sum())}/{len(scores)} | "
+                     f"{np.median([r['train_s'] for r in bench]):.0f} s | {to_target} |")
+    lines.append("")
+    lines.append("Measured with `python bench_ppo.py --env <env> --seeds 0-9` on 2 CPU cores, one training at "
+                 "a time; the table is written by `python make_report.py`.")
+    return "\n".join(lines)
+
+
+def update_readme(path=os.path.join(HERE, "README.md")):
+    begin, end = "<!-- results:begin -->", "<!-- results:end -->"
+    with open(path) as f:
+        text = f.read()
+    if begin not in text or end not in text:
+        raise ValueError(f"{path} lacks the {begin} ... {end} markers")
+    head, rest = text.split(begin, 1)
+    tail = rest.split(end, 1)[1]
+    with atomic_path(path) as tmp, open(tmp, "w") as f:
+        f.write(head + begin + "\n" + results_table() + "\n" + end + tail)
+
+
 def build_markdown():
     with open(ppo.DEFAULT_CONFIG) as f:
         config = yaml.safe_load(f)
@@ -326,12 +360,26 @@ def build_markdown():
     return "\n".join(report.lines)
 
 
+def _sized_table(match):
+    """Give each column of an HTML table a width in proportion to its longest cell (fpdf2 would
+    split the page evenly, squeezing long config descriptions into a sliver)."""
+    table = match.group(0)
+    rows = re.findall(r"<tr>(.*?)</tr>", table, flags=re.S)
+    cells = [re.findall(r"<t[hd][^>]*>(.*?)</t[hd]>", row, flags=re.S) for row in rows]
+    columns = max(len(row) for row in cells)
+    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 60) for row in cells if c < len(row)) + 4
+               for c in range(columns)]
+    widths = iter(round(100 * n / sum(longest)) for n in longest)
+    return re.sub(r"<th>", lambda _: f'<th width="{next(widths)}%">', table, count=columns)
+
+
 def write_pdf(markdown_text, path):
     """Markdown -> HTML -> PDF with fpdf2; images scaled to the page width."""
     import markdown
     from fpdf import FPDF
 
     html = markdown.markdown(markdown_text, extensions=["tables", "fenced_code"])
+    html = re.sub(r"<table>.*?</table>", _sized_table, html, flags=re.S)
     html = re.sub(r'<img alt="([^"]*)" src="([^"]+)" />',
                   lambda m: f'<img src="{os.path.join(ANSWERS, m.group(2))}" width="520">', html)
     pdf = FPDF(format="A4")
@@ -351,7 +399,8 @@ def main(argv=None):
     with atomic_path(md_path) as tmp, open(tmp, "w") as f:
         f.write(text)
     write_pdf(text, os.path.join(ANSWERS, "answers.pdf"))
-    print(f"wrote {rel(md_path)} and answers/answers.pdf")
+    update_readme()
+    print(f"wrote {rel(md_path)}, answers/answers.pdf and the results table of README.md")
     return 0
 
 
