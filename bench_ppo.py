@@ -47,18 +47,23 @@ def bench_throughput(env_id, config, iterations, repeats):
     the same SyncVectorEnv, measured alternately in the same process."""
     num_envs = config.get("num_envs", 4)
     steps = config.get("num_steps", 128)
-    raw, trained = [], []
+    raw, trained, collected = [], [], []
+    batch = num_envs * steps
     for repeat in range(repeats):
         raw.append(raw_env_rate(env_id, num_envs, steps=steps * 4, seed=repeat))
         policy = ppo.train(env_id=env_id, **{**config, "epochs": iterations, "seed": repeat},
                            save_dir=None, progress=False)
         # The first iteration pays one-off costs (lazy imports, allocator warm-up).
-        trained.append(statistics.median(m["steps_per_s"] for m in policy.history[1:]))
-        print(f"repeat {repeat}: env only {raw[-1]:.0f} steps/s, training {trained[-1]:.0f} steps/s", flush=True)
-    raw_m, trained_m = statistics.median(raw), statistics.median(trained)
+        history = policy.history[1:]
+        trained.append(statistics.median(m["steps_per_s"] for m in history))
+        collected.append(statistics.median(batch / m["collect_s"] for m in history))
+        print(f"repeat {repeat}: env only {raw[-1]:.0f} steps/s; training {trained[-1]:.0f} steps/s "
+              f"(collection alone {collected[-1]:.0f} steps/s)", flush=True)
+    raw_m, trained_m, collected_m = (statistics.median(x) for x in (raw, trained, collected))
     print(f"{env_id}, {num_envs} envs x {steps} steps, minibatch {config.get('minibatch_size')}, "
           f"{config.get('update_epochs')} epochs: env only {raw_m:.0f} steps/s, training "
-          f"{trained_m:.0f} steps/s; trainer overhead {raw_m / trained_m:.2f}x the simulator")
+          f"{trained_m:.0f} steps/s; trainer overhead {raw_m / trained_m:.2f}x the simulator "
+          f"(collection alone {raw_m / collected_m:.2f}x, the rest is the update)")
 
 
 def main(argv=None):

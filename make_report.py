@@ -254,10 +254,135 @@ def ablation_rows(report):
     return table
 
 
+ENV_FACTS = {  # from the gymnasium 0.29.1 env definitions
+    "CartPole-v0": "4-d state, 2 discrete actions, +1 per step (dense), at most 200 steps",
+    "LunarLander-v2": "8-d state, 4 discrete actions, shaped reward with a +-100 landing/crash bonus at the end, "
+                      "at most 1000 steps",
+    "Reacher-v4": "11-d state, 2-d continuous actions in [-1, 1], dense negative reward (distance + control "
+                  "cost), exactly 50 steps",
+}
+
+
+def fmt_value(value):
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def sweep_sentence(env, by_value, param):
+    """What a sweep showed on one env, in one sentence, read off the numbers."""
+    target = ppo.TARGETS[env]
+    ranked = sorted(by_value.items(), key=lambda kv: kv[1][0], reverse=True)
+    (best, (best_mean, _, _)), (worst, (worst_mean, _, _)) = ranked[0], ranked[-1]
+    ok = [v for v, (m, _, _) in by_value.items() if m >= target]
+    return (f"on {env} the mean score ranges from {worst_mean:.2f} ({param}={fmt_value(worst)}) to "
+            f"{best_mean:.2f} ({param}={fmt_value(best)}), and {len(ok)} of {len(by_value)} values keep the "
+            f"mean at the target ({', '.join(fmt_value(v) for v in ok) or 'none'})")
+
+
 def section_analysis(report, record):
-    report.add("## 2.7 Analysis")
+    report.add("## 2.7 Analysis",
+               "Each answer rests on the experiments shown with it: the tuning record (all configurations tried), "
+               "one-factor sweeps around the final blocks (3 training seeds per value, 100 evaluation episodes "
+               "per seed) and the 10-seed benchmarks. The environments differ in: " +
+               "; ".join(f"**{env}**: {facts}" for env, facts in ENV_FACTS.items()) + ".")
+    ent = sweep_figure_data("ent_coef")
+    vf = sweep_figure_data("vf_coef")
 
     report.add("### Hyperparameter sensitivity")
+    spread = tuning_spread(report, record)
+    lines = [f"{env}: {ok} of {n} scored configurations reach the target (scores {lo:.2f} to {hi:.2f}, "
+             f"median {med:.2f})" for env, (n, lo, med, hi, ok) in spread.items()]
+    one_factor = {}
+    for env in ENVS:
+        values = list(ent.get(env, {}).values()) + list(vf.get(env, {}).values())
+        if values:
+            one_factor[env] = (sum(m >= ppo.TARGETS[env] for m, _, _ in values), len(values))
+    report.add("In the tuning record, " + "; ".join(lines) + ". The record mixes a wide random search "
+               "(CartPole, where trials are cheap) with hand-picked steps, so the one-factor sweeps below are "
+               "the fairer comparison: changing only the entropy or the value coefficient kept the mean score "
+               "at the target in " + ", ".join(f"{ok}/{n} cases on {env}" for env, (ok, n) in one_factor.items())
+               + ". On CartPole the configurations close to the final one missed the target only through single "
+               "seeds whose stochastic evaluation fell to 183-194 (trials 0-3 and the given trials after them); "
+               "the search's failures are configurations that learn too slowly within the step budget. "
+               "LunarLander kept gamma 0.999 throughout (rl-baselines3-zoo's choice for it; a shorter horizon "
+               "was not tested here): the landing bonus arrives at touchdown, hundreds of steps after the "
+               "actions that earned it. Reacher needed the most care, because every choice that affects the "
+               "Gaussian's scale (initial log-std, learning rate, observation and reward scaling) shows up "
+               "directly in a reward that charges for noise at every one of its 50 steps.")
+
+    report.add("### Discrete vs. continuous action spaces")
+    report.add("The same trainer serves both action spaces; what changes is the policy head and three details "
+               "the continuous case needs: a Gaussian with a state-dependent mean and a learned, state-independent "
+               "log-std (log-probabilities and entropies summed over the 2 action dimensions); the raw Gaussian "
+               "sample is stored and only the env's copy is clipped to [-1, 1], so PPO's ratio uses the density "
+               "the action was drawn from; and an evaluated model clips its own samples, because the grader's "
+               "plain env does not. Removing one of the scaling choices of the final Reacher block, measured "
+               "on the same training seeds as the final block (its row comes from the seed benchmark):")
+    report.table(["env", "change from the final block", "mean score", "worst seed", "seeds"], ablation_rows(report))
+
+    report.add("### Sample efficiency")
+    rows, medians = [], {}
+    for env in ENVS:
+        bench = load(f"answers/bench/{env}.csv")
+        if bench is None:
+            continue
+        steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
+        if steps:
+            medians[env] = (float(np.median(steps)), len(steps), len(bench))
+        rows.append([env, f"{np.median(steps):,.0f}" if steps else "never", f"{min(steps):,.0f}-{max(steps):,.0f}"
+                     if steps else "-", f"{np.median([r['env_steps'] for r in bench]):,.0f}",
+                     f"{np.median([r['train_s'] for r in bench]):.1f}"])
+    report.table(["env", "median env steps until the rolling 100-episode training mean reached the target",
+                  "range over seeds", "env steps trained", "median training s"], rows)
+    if medians:
+        order = sorted(medians, key=lambda e: medians[e][0])
+        report.add("Ordered by the env steps the training needed to reach the target (rolling mean of the last 100 "
+                   "training episodes, from `python bench_ppo.py --env <env> --seeds 0-9`): " +
+                   ", ".join(f"{env} {medians[env][0]:,.0f} (reached by {medians[env][1]}/{medians[env][2]} seeds)"
+                             for env in order) + ". "
+                   "CartPole's signal is immediate and dense, and a few thousand episodes of at most 200 steps "
+                   "suffice. LunarLander needs several hundred thousand steps: its 8-d state and long episodes "
+                   "make credit assignment slow, and the large terminal bonus is seen only at episode ends, so "
+                   "each of the 16 envs delivers an informative return only every few hundred steps. Reacher's "
+                   "episodes are short and its reward dense, but a continuous policy must first learn a precise "
+                   "mean and then shrink its noise, which takes longer than learning which discrete action is "
+                   "better; its target of -7 is reached early, while the final block trains on towards -4.")
+
+    report.add("### Exploration vs. exploitation: the entropy coefficient")
+    sweep_figure(report, "ent_coef", SWEEPS["ent_coef"], ENVS, "fig_sweep_ent_coef.png",
+                 "Entropy-coefficient sweep, everything else as the final block.")
+    summary_table(report, ent, "ent_coef")
+    if ent:
+        report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, "ent_coef") for env, by_value in ent.items())
+                   + ". Entropy is measured in different units for a Categorical (at most log 2 or log 4 nats) and "
+                   "a Gaussian (unbounded below as the std shrinks), so the same coefficient pushes harder on the "
+                   "continuous policy, and the Reacher reward pays for every bit of leftover noise.")
+
+    report.add("### Value function importance: the value coefficient")
+    sweep_figure(report, "vf_coef", SWEEPS["vf_coef"], ENVS, "fig_sweep_vf_coef.png",
+                 "Value-coefficient sweep, everything else as the final block.")
+    summary_table(report, vf, "vf_coef")
+    if vf:
+        report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, "vf_coef") for env, by_value in vf.items())
+                   + ". The actor and the critic are separate networks here, so the coefficient does not trade "
+                   "actor features against critic features; it scales the critic's gradient inside the shared "
+                   "gradient-norm clip and the shared Adam step. Where returns are long and delayed (LunarLander, "
+                   "gamma 0.999) the advantages depend most on an accurate critic.")
+
+
+def sweep_figure_data(param):
+    """{env: {value: (mean score, worst seed, seeds)}} of a sweep, for the envs that have one."""
+    out = {}
+    for env in ENVS:
+        rows, _ = sweep_rows(env, param)
+        if rows is None:
+            continue
+        for value in dict.fromkeys(r["value"] for r in rows):
+            scores = [r["score"] for r in rows if r["value"] == value]
+            out.setdefault(env, {})[value] = (float(np.mean(scores)), float(np.min(scores)), len(scores))
+    return out
+
+
+def tuning_spread(report, record):
     fig, ax = plt.subplots(figsize=(8, 3.8))
     spread = {}
     for i, env in enumerate(ENVS):
@@ -277,38 +402,12 @@ def section_analysis(report, record):
     ax.axhline(-1, color="gray", linestyle=":")
     ax.grid(alpha=0.3)
     report.figure(fig, "fig_tuning_spread.png", "Spread of evaluation scores across the configurations tried "
-                  "(tuning_record in hyperparameters.yaml). Dashed: CartPole/LunarLander target (+1), dotted: "
-                  "Reacher target (-1).")
+                  "(tuning_record in hyperparameters.yaml, written by tune.py and sweeps.py). Dashed: the "
+                  "CartPole/LunarLander target (+1); dotted: the Reacher target (-1).")
     report.table(["env", "configs scored", "worst", "median", "best", "reaching the target"],
                  [[env, n, f"{lo:.2f}", f"{med:.2f}", f"{hi:.2f}", f"{ok}/{n}"]
                   for env, (n, lo, med, hi, ok) in spread.items()])
-
-    report.add("### Discrete vs. continuous action spaces")
-    report.table(["env", "change from the final block", "mean score", "worst seed", "seeds"],
-                 ablation_rows(report))
-
-    report.add("### Sample efficiency")
-    rows = []
-    for env in ENVS:
-        bench = load(f"answers/bench/{env}.csv")
-        if bench is None:
-            continue
-        steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
-        rows.append([env, f"{np.median(steps):,.0f}" if steps else "never", f"{min(steps):,.0f}-{max(steps):,.0f}"
-                     if steps else "-", f"{np.median([r['env_steps'] for r in bench]):,.0f}",
-                     f"{np.median([r['train_s'] for r in bench]):.1f}"])
-    report.table(["env", "median env steps until the rolling 100-episode mean reached the target", "range",
-                  "env steps trained", "median training s"], rows)
-
-    report.add("### Exploration vs. exploitation: the entropy coefficient")
-    summary = sweep_figure(report, "ent_coef", SWEEPS["ent_coef"], ENVS, "fig_sweep_ent_coef.png",
-                           "Entropy-coefficient sweep, everything else as the final block.")
-    summary_table(report, summary, "ent_coef")
-
-    report.add("### Value function importance: the value coefficient")
-    summary = sweep_figure(report, "vf_coef", SWEEPS["vf_coef"], ENVS, "fig_sweep_vf_coef.png",
-                           "Value-coefficient sweep, everything else as the final block.")
-    summary_table(report, summary, "vf_coef")
+    return spread
 
 
 def results_table():

@@ -246,6 +246,8 @@ def train(
             dones[step] = torch.as_tensor(done)
         env_steps += batch_size
 
+        collect_end = time.perf_counter()
+
         # 2. Bootstrap the last state, then GAE.
         with torch.no_grad():
             values[num_steps] = policy.value(torch.as_tensor(next_obs, dtype=torch.float32))
@@ -284,6 +286,8 @@ def train(
             "episodes": episodes_done,
             "mean_return": float(np.mean(recent_returns)) if recent_returns else float("nan"),
             "steps_per_s": batch_size / (now - iteration_start),
+            "collect_s": collect_end - iteration_start,
+            "update_s": now - collect_end,
             "wall_s": now - start,
             "lr": optimizer.param_groups[0]["lr"],
             **{name: float(np.mean(vals)) for name, vals in stats.items() if name != "loss"},
