@@ -34,7 +34,7 @@ LunarLander-v2:
 Reacher-v4:
   epochs: 150
   num_envs: 16
-  gamma: 0.99
+  gamma: 0.95
   gae_lambda: 0.95
   lr: 0.001
   num_steps: 512
@@ -56,6 +56,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 198.42
+    pruned_at: null
     scores: [200.0, 192.46, 199.78, 199.07, 199.31, 199.96, 197.07, 198.58, 200.0, 197.98]
     seeds_passed: 9
     train_s_median: 7.0
@@ -65,6 +66,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 189.08
+    pruned_at: null
     scores: [192.75, 175.73, 200.0, 200.0, 200.0, 194.35, 150.14, 185.74, 200.0, 192.13]
     seeds_passed: 4
     train_s_median: 11.0
@@ -74,6 +76,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 196.91
+    pruned_at: null
     scores: [199.52, 198.29, 199.47, 194.03, 198.5, 198.9, 197.63, 183.11, 199.61, 200.0]
     seeds_passed: 8
     train_s_median: 4.1
@@ -83,6 +86,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 195.17
+    pruned_at: null
     scores: [198.41, 197.18, 198.18, 200.0, 197.82, 199.84, 169.6, 198.73, 194.0, 197.97]
     seeds_passed: 8
     train_s_median: 6.6
@@ -92,6 +96,7 @@ tuning_record:
     source: search
     state: complete
     score_mean: 40.08
+    pruned_at: null
     scores: [37.84, 44.79, 37.6]
     seeds_passed: 0
     train_s_median: 5.3
@@ -115,7 +120,8 @@ tuning_record:
   - trial: 5
     source: search
     state: pruned
-    score_mean: 106.39
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 106.39}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -139,7 +145,8 @@ tuning_record:
   - trial: 6
     source: search
     state: pruned
-    score_mean: 66.29
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 66.29}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -163,7 +170,8 @@ tuning_record:
   - trial: 7
     source: search
     state: pruned
-    score_mean: 40.42
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 40.42}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -187,7 +195,8 @@ tuning_record:
   - trial: 8
     source: search
     state: pruned
-    score_mean: 84.69
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 84.69}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -211,7 +220,8 @@ tuning_record:
   - trial: 9
     source: search
     state: pruned
-    score_mean: 20.41
+    score_mean: null
+    pruned_at: {percent_of_budget: 33, mean_return: 20.41}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -236,6 +246,7 @@ tuning_record:
     source: search
     state: complete
     score_mean: 200.0
+    pruned_at: null
     scores: [200.0, 200.0, 200.0]
     seeds_passed: 3
     train_s_median: 25.4
@@ -259,7 +270,8 @@ tuning_record:
   - trial: 11
     source: search
     state: pruned
-    score_mean: 169.04
+    score_mean: null
+    pruned_at: {percent_of_budget: 32, mean_return: 169.04}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -283,7 +295,8 @@ tuning_record:
   - trial: 12
     source: search
     state: pruned
-    score_mean: 168.62
+    score_mean: null
+    pruned_at: {percent_of_budget: 32, mean_return: 168.62}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -307,7 +320,8 @@ tuning_record:
   - trial: 13
     source: search
     state: pruned
-    score_mean: 82.38
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 82.38}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -331,7 +345,8 @@ tuning_record:
   - trial: 14
     source: search
     state: pruned
-    score_mean: 64.69
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 64.69}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -355,7 +370,8 @@ tuning_record:
   - trial: 15
     source: search
     state: pruned
-    score_mean: 140.69
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 140.69}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -379,7 +395,8 @@ tuning_record:
   - trial: 16
     source: search
     state: pruned
-    score_mean: 130.56
+    score_mean: null
+    pruned_at: {percent_of_budget: 30, mean_return: 130.56}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -403,7 +420,8 @@ tuning_record:
   - trial: 17
     source: search
     state: pruned
-    score_mean: 63.58
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 63.58}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -427,7 +445,8 @@ tuning_record:
   - trial: 18
     source: search
     state: pruned
-    score_mean: 32.21
+    score_mean: null
+    pruned_at: {percent_of_budget: 42, mean_return: 32.21}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -451,7 +470,8 @@ tuning_record:
   - trial: 19
     source: search
     state: pruned
-    score_mean: 194.16
+    score_mean: null
+    pruned_at: {percent_of_budget: 47, mean_return: 194.16}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -475,7 +495,8 @@ tuning_record:
   - trial: 20
     source: search
     state: pruned
-    score_mean: 111.47
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 111.47}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -499,7 +520,8 @@ tuning_record:
   - trial: 21
     source: search
     state: pruned
-    score_mean: 95.51
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 95.51}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -523,7 +545,8 @@ tuning_record:
   - trial: 22
     source: search
     state: pruned
-    score_mean: 123.1
+    score_mean: null
+    pruned_at: {percent_of_budget: 31, mean_return: 123.1}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -547,7 +570,8 @@ tuning_record:
   - trial: 23
     source: search
     state: pruned
-    score_mean: 40.17
+    score_mean: null
+    pruned_at: {percent_of_budget: 35, mean_return: 40.17}
     scores: null
     seeds_passed: null
     train_s_median: null
@@ -572,6 +596,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 197.87
+    pruned_at: null
     scores: [195.19, 200.0, 200.0, 200.0, 199.64, 183.99, 200.0, 200.0, 199.93, 199.91]
     seeds_passed: 9
     train_s_median: 6.3
@@ -581,6 +606,7 @@ tuning_record:
     source: given
     state: complete
     score_mean: 199.14
+    pruned_at: null
     scores: [197.66, 199.91, 196.24, 197.62, 200.0, 200.0, 200.0, 200.0, 200.0, 200.0]
     seeds_passed: 10
     train_s_median: 8.8
@@ -599,11 +625,58 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+  - trial: 26
+    source: sweep ent_coef
+    state: complete
+    score_mean: 197.94
+    pruned_at: null
+    scores: [197.66, 199.91, 196.24]
+    seeds_passed: 3
+    train_s_median: 7.8
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
+  - trial: 27
+    source: sweep ent_coef
+    state: complete
+    score_mean: 199.57
+    pruned_at: null
+    scores: [200.0, 200.0, 198.71]
+    seeds_passed: 3
+    train_s_median: 7.6
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.001
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
   LunarLander-v2:
   - trial: 1
     source: given
     state: complete
     score_mean: 238.05
+    pruned_at: null
     scores: [257.95, 245.82, 210.37]
     seeds_passed: 3
     train_s_median: 69.1
@@ -613,19 +686,53 @@ tuning_record:
     source: given
     state: complete
     score_mean: 250.52
+    pruned_at: null
     scores: [246.1, 244.91, 226.68, 273.31, 261.61]
     seeds_passed: 5
     train_s_median: 84.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 3
+    source: sweep obs_norm
+    state: complete
+    score_mean: 232.33
+    pruned_at: null
+    scores: [213.98, 230.52, 252.5]
+    seeds_passed: 3
+    train_s_median: 95.4
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: false}
   Reacher-v4:
   - trial: 0
     source: given
     state: complete
     score_mean: -4.51
+    pruned_at: null
     scores: [-4.33, -5.01, -4.24, -4.61, -4.38]
     seeds_passed: 5
     train_s_median: 110.9
     config: {epochs: 100, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 1
+    source: given
+    state: complete
+    score_mean: -3.97
+    pruned_at: null
+    scores: [-3.91, -3.96, -4.02]
+    seeds_passed: 3
+    train_s_median: 178.0
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 2
+    source: benchmark (bench_ppo.py)
+    state: complete
+    score_mean: -4.63
+    pruned_at: null
+    scores: [-4.33, -5.19, -4.14, -4.32, -4.39, -5.1, -4.98, -4.76, -4.18, -4.87]
+    seeds_passed: 10
+    train_s_median: 157.7
+    config: {epochs: 150, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}

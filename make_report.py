@@ -12,6 +12,7 @@ Rerunning it on the same logs rewrites the same files. Missing logs are named in
 with the command that makes them.
 """
 import argparse
+import datetime
 import os
 import re
 import sys
@@ -245,12 +246,15 @@ def ablation_rows(report):
                 report.missing(f"the {param} ablation on {env}",
                                f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
                 continue
-            seeds = {r["seed"] for r in rows}
-            base = [r["score"] for r in bench if int(r["seed"]) in seeds]
-            table.append([env, "none (final block)", f"{np.mean(base):.2f}", f"{np.min(base):.2f}", len(base)])
-            for value in dict.fromkeys(r["value"] for r in rows):
-                scores = [r["score"] for r in rows if r["value"] == value]
-                table.append([env, f"{param}={value}", f"{np.mean(scores):.2f}", f"{np.min(scores):.2f}", len(scores)])
+            seeds = {int(r["seed"]) for r in rows}
+            groups = [("none (final block)", [r for r in bench if int(r["seed"]) in seeds])]
+            groups += [(f"{param}={value}", [r for r in rows if r["value"] == value])
+                       for value in dict.fromkeys(r["value"] for r in rows)]
+            for label, runs in groups:
+                scores = [r["score"] for r in runs]
+                steps = [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None]
+                table.append([env, label, f"{np.mean(scores):.2f}", f"{np.min(scores):.2f}", len(scores),
+                              f"{np.median(steps):,.0f} ({len(steps)}/{len(runs)})" if steps else "never"])
     return table
 
 
@@ -317,7 +321,8 @@ def section_analysis(report, record):
                "the action was drawn from; and an evaluated model clips its own samples, because the grader's "
                "plain env does not. Removing one of the scaling choices of the final Reacher block, measured "
                "on the same training seeds as the final block (its row comes from the seed benchmark):")
-    report.table(["env", "change from the final block", "mean score", "worst seed", "seeds"], ablation_rows(report))
+    report.table(["env", "change from the final block", "mean score", "worst seed", "seeds",
+                  "median env steps to target (seeds reaching it)"], ablation_rows(report))
 
     report.add("### Sample efficiency")
     rows, medians = [], {}
@@ -482,6 +487,8 @@ def write_pdf(markdown_text, path):
     html = re.sub(r'<img alt="([^"]*)" src="([^"]+)" />',
                   lambda m: f'<img src="{os.path.join(ANSWERS, m.group(2))}" width="520">', html)
     pdf = FPDF(format="A4")
+    # fpdf2's sentinel for "no date": the same logs then give the same bytes.
+    pdf.set_creation_date(datetime.datetime(1969, 12, 31, 19, 0, 0, tzinfo=datetime.timezone.utc))
     pdf.set_auto_page_break(True, margin=15)
     pdf.add_page()
     pdf.set_font("helvetica", size=9)
