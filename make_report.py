@@ -184,9 +184,8 @@ def sweep_figure(report, param, values, envs, name, title):
                            f"python sweeps.py --env {env} --param {param} --values "
                            f"{' '.join(str(v).lower() for v in values)} --seeds 0-2")
     if not present:
-        return {}
+        return
     fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
-    summary = {}
     for col, env in enumerate(present):
         rows, curves = data[env]
         labels = [v for v in dict.fromkeys(r["value"] for r in rows)]
@@ -196,7 +195,6 @@ def sweep_figure(report, param, values, envs, name, title):
             scores = [r["score"] for r in rows if r["value"] == value]
             ax.scatter([i] * len(scores), scores, color="C0", alpha=0.6)
             means.append(np.mean(scores))
-            summary.setdefault(env, {})[value] = (np.mean(scores), np.min(scores), len(scores))
         ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
         ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--", label="target")
         ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
@@ -220,7 +218,6 @@ def sweep_figure(report, param, values, envs, name, title):
     seeds = sorted({int(r["seed"]) for env in present for r in data[env][0]})
     report.figure(fig, name, f"{title} Seeds {seeds}; each point one training seed. Made by "
                   f"`python sweeps.py --env <env> --param {param} --values ... --seeds 0-2`.")
-    return summary
 
 
 def summary_table(report, summary, param):
@@ -282,6 +279,36 @@ def sweep_sentence(env, by_value, param):
             f"mean at the target ({', '.join(fmt_value(v) for v in ok) or 'none'})")
 
 
+def given_sentence(rows, env):
+    """How the hand-picked configurations of an env fared, seed by seed."""
+    picked = [r for r in rows if r["source"] == "given" and r["scores"]]
+    if not picked:
+        return ""
+    target = ppo.TARGETS[env]
+    parts = [f"trial {r['trial']} {sum(x >= target for x in r['scores'])}/{len(r['scores'])} (worst seed "
+             f"{min(r['scores']):.2f})" for r in picked]
+    return (f"The hand-picked {env} configurations, in the order tried, reached the target on: "
+            + ", ".join(parts) + "; the stochastic 100-episode evaluation punishes any seed whose policy is "
+            "not yet steady.")
+
+
+def gamma_sentence(rows):
+    """Reacher's gamma 0.99 vs 0.95 runs, read from the record."""
+    by_gamma = {}
+    for r in rows:
+        if r["scores"] and r["config"].get("epochs") == 150:
+            by_gamma.setdefault(r["config"]["gamma"], []).append(r)
+    if len(by_gamma) < 2:
+        return "see the tuning record."
+    text = []
+    for gamma, runs in sorted(by_gamma.items(), reverse=True):
+        scores = [x for r in runs for x in r["scores"]]
+        text.append(f"gamma {gamma:g}: mean {np.mean(scores):.2f}, worst seed {min(scores):.2f} over "
+                    f"{len(scores)} seed runs (trials {', '.join(str(r['trial']) for r in runs)})")
+    return "; ".join(text) + ". With 50-step episodes and a reward available at every step, a shorter " \
+        "horizon lowers the variance of the returns the critic must fit."
+
+
 def section_analysis(report, record):
     report.add("## 2.7 Analysis",
                "Each answer rests on the experiments shown with it: the tuning record (all configurations tried), "
@@ -304,14 +331,14 @@ def section_analysis(report, record):
                "(CartPole, where trials are cheap) with hand-picked steps, so the one-factor sweeps below are "
                "the fairer comparison: changing only the entropy or the value coefficient kept the mean score "
                "at the target in " + ", ".join(f"{ok}/{n} cases on {env}" for env, (ok, n) in one_factor.items())
-               + ". On CartPole the configurations close to the final one missed the target only through single "
-               "seeds whose stochastic evaluation fell to 183-194 (trials 0-3 and the given trials after them); "
-               "the search's failures are configurations that learn too slowly within the step budget. "
-               "LunarLander kept gamma 0.999 throughout (rl-baselines3-zoo's choice for it; a shorter horizon "
-               "was not tested here): the landing bonus arrives at touchdown, hundreds of steps after the "
-               "actions that earned it. Reacher needed the most care, because every choice that affects the "
-               "Gaussian's scale (initial log-std, learning rate, observation and reward scaling) shows up "
-               "directly in a reward that charges for noise at every one of its 50 steps.")
+               + ". " + given_sentence(record.get("CartPole-v0", []), "CartPole-v0") + " Most of the random search's "
+               "CartPole trials were pruned or scored low within its 60,000-step budget. LunarLander kept "
+               "gamma 0.999 throughout (rl-baselines3-zoo's choice for it; a shorter horizon was not tested "
+               "here): the landing bonus arrives at touchdown, hundreds of steps after the actions that earned "
+               "it. Reacher needed the most care: every choice that affects the Gaussian's scale (initial "
+               "log-std, observation and reward scaling) and its horizon shows up directly in a reward that "
+               "charges for noise at each of its 50 steps. Its biggest single gain came from the horizon: "
+               + gamma_sentence(record.get("Reacher-v4", [])))
 
     report.add("### Discrete vs. continuous action spaces")
     report.add("The same trainer serves both action spaces; what changes is the policy head and three details "
@@ -352,26 +379,26 @@ def section_analysis(report, record):
                    "mean and then shrink its noise, which takes longer than learning which discrete action is "
                    "better; its target of -7 is reached early, while the final block trains on towards -4.")
 
-    report.add("### Exploration vs. exploitation: the entropy coefficient")
-    sweep_figure(report, "ent_coef", SWEEPS["ent_coef"], ENVS, "fig_sweep_ent_coef.png",
-                 "Entropy-coefficient sweep, everything else as the final block.")
-    summary_table(report, ent, "ent_coef")
-    if ent:
-        report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, "ent_coef") for env, by_value in ent.items())
-                   + ". Entropy is measured in different units for a Categorical (at most log 2 or log 4 nats) and "
-                   "a Gaussian (unbounded below as the std shrinks), so the same coefficient pushes harder on the "
-                   "continuous policy, and the Reacher reward pays for every bit of leftover noise.")
+    sweep_section(report, "Exploration vs. exploitation: the entropy coefficient", "ent_coef", ent,
+                  "Entropy is measured in different units for a Categorical (at most log 2 or log 4 nats) and a "
+                  "Gaussian (unbounded below as the std shrinks), so the same coefficient pushes harder on the "
+                  "continuous policy, and the Reacher reward pays for every bit of leftover noise.")
+    sweep_section(report, "Value function importance: the value coefficient", "vf_coef", vf,
+                  "The actor and the critic are separate networks here, so the coefficient does not trade actor "
+                  "features against critic features; it scales the critic's gradient inside the shared "
+                  "gradient-norm clip and the shared Adam step. Where returns are long and delayed (LunarLander, "
+                  "gamma 0.999) the advantages depend most on an accurate critic.")
 
-    report.add("### Value function importance: the value coefficient")
-    sweep_figure(report, "vf_coef", SWEEPS["vf_coef"], ENVS, "fig_sweep_vf_coef.png",
-                 "Value-coefficient sweep, everything else as the final block.")
-    summary_table(report, vf, "vf_coef")
-    if vf:
-        report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, "vf_coef") for env, by_value in vf.items())
-                   + ". The actor and the critic are separate networks here, so the coefficient does not trade "
-                   "actor features against critic features; it scales the critic's gradient inside the shared "
-                   "gradient-norm clip and the shared Adam step. Where returns are long and delayed (LunarLander, "
-                   "gamma 0.999) the advantages depend most on an accurate critic.")
+
+def sweep_section(report, title, param, data, interpretation):
+    """A sweep's figure, its table, and what the numbers say, then how to read them."""
+    report.add(f"### {title}")
+    sweep_figure(report, param, SWEEPS[param], ENVS, f"fig_sweep_{param}.png",
+                 f"{param} sweep, everything else as the final block.")
+    summary_table(report, data, param)
+    if data:
+        report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, param) for env, by_value in data.items())
+                   + ". " + interpretation)
 
 
 def sweep_figure_data(param):
