@@ -736,3 +736,14 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+  - trial: 3
+    source: benchmark (bench_ppo.py)
+    state: complete
+    score_mean: -3.98
+    pruned_at: null
+    scores: [-3.92, -3.91, -3.94, -4.02, -3.85, -3.96, -4.02, -4.12, -3.88, -4.17]
+    seeds_passed: 10
+    train_s_median: 156.9
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}

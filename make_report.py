@@ -302,9 +302,10 @@ def gamma_sentence(rows):
         return "see the tuning record."
     text = []
     for gamma, runs in sorted(by_gamma.items(), reverse=True):
-        scores = [x for r in runs for x in r["scores"]]
+        widest = max(runs, key=lambda r: len(r["scores"]))  # trials may share seeds: take the widest
+        scores = widest["scores"]
         text.append(f"gamma {gamma:g}: mean {np.mean(scores):.2f}, worst seed {min(scores):.2f} over "
-                    f"{len(scores)} seed runs (trials {', '.join(str(r['trial']) for r in runs)})")
+                    f"{len(scores)} training seeds (trial {widest['trial']})")
     return "; ".join(text) + ". With 50-step episodes and a reward available at every step, a shorter " \
         "horizon lowers the variance of the returns the critic must fit."
 
@@ -337,7 +338,8 @@ def section_analysis(report, record):
                "here): the landing bonus arrives at touchdown, hundreds of steps after the actions that earned "
                "it. Reacher needed the most care: every choice that affects the Gaussian's scale (initial "
                "log-std, observation and reward scaling) and its horizon shows up directly in a reward that "
-               "charges for noise at each of its 50 steps. Its biggest single gain came from the horizon: "
+               "charges for noise at each of its 50 steps. The largest gain among the recorded Reacher "
+               "configurations came from the horizon: "
                + gamma_sentence(record.get("Reacher-v4", [])))
 
     report.add("### Discrete vs. continuous action spaces")
