@@ -45,7 +45,9 @@ def sample_config(trial, env_id, budget):
         "minibatch_size": trial.suggest_categorical("minibatch_size", [128, 256, 512, 1024, 2048, 4096]),
         "update_epochs": trial.suggest_int("update_epochs", 3, 15),
         "lr": trial.suggest_float("lr", 1e-4, 5e-3, log=True),
-        "gamma": trial.suggest_categorical("gamma", [0.98, 0.99, 0.995, 0.999]),
+        # A new name, not "gamma": Optuna refuses to change an existing parameter's choices, and
+        # 0.95 (Reacher's best) was added after the first studies.
+        "gamma": trial.suggest_categorical("discount", [0.95, 0.98, 0.99, 0.995, 0.999]),
         "gae_lambda": trial.suggest_categorical("gae_lambda", [0.9, 0.95, 0.98, 0.99]),
         "clip_ratio": trial.suggest_categorical("clip_ratio", [0.1, 0.2, 0.3]),
         "ent_coef": trial.suggest_categorical("ent_coef", [0.0, 0.001, 0.005, 0.01, 0.02]),
