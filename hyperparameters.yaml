@@ -671,6 +671,121 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+  - trial: 28
+    source: sweep ent_coef
+    state: complete
+    score_mean: 198.28
+    pruned_at: null
+    scores: [200.0, 200.0, 194.85]
+    seeds_passed: 2
+    train_s_median: 7.2
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.01
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
+  - trial: 29
+    source: sweep ent_coef
+    state: complete
+    score_mean: 198.52
+    pruned_at: null
+    scores: [198.72, 199.89, 196.96]
+    seeds_passed: 3
+    train_s_median: 11.3
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.05
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
+  - trial: 30
+    source: sweep vf_coef
+    state: complete
+    score_mean: 200.0
+    pruned_at: null
+    scores: [200.0, 200.0, 200.0]
+    seeds_passed: 3
+    train_s_median: 10.7
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.25
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
+  - trial: 31
+    source: sweep vf_coef
+    state: complete
+    score_mean: 197.94
+    pruned_at: null
+    scores: [197.66, 199.91, 196.24]
+    seeds_passed: 3
+    train_s_median: 8.5
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
+  - trial: 32
+    source: sweep vf_coef
+    state: complete
+    score_mean: 199.65
+    pruned_at: null
+    scores: [200.0, 199.24, 199.72]
+    seeds_passed: 3
+    train_s_median: 7.5
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 1.0
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
   LunarLander-v2:
   - trial: 1
     source: given
@@ -702,6 +817,36 @@ tuning_record:
     train_s_median: 95.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: false}
+  - trial: 4
+    source: sweep vf_coef
+    state: complete
+    score_mean: 203.61
+    pruned_at: null
+    scores: [261.07, 189.83, 159.92]
+    seeds_passed: 1
+    train_s_median: 104.2
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.25, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 5
+    source: sweep ent_coef
+    state: complete
+    score_mean: 260.6
+    pruned_at: null
+    scores: [250.88, 267.38, 263.53]
+    seeds_passed: 3
+    train_s_median: 95.0
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 6
+    source: sweep vf_coef
+    state: complete
+    score_mean: 239.23
+    pruned_at: null
+    scores: [246.1, 244.91, 226.68]
+    seeds_passed: 3
+    train_s_median: 91.4
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
   Reacher-v4:
   - trial: 0
     source: given
