@@ -110,25 +110,14 @@ def _check_theta(theta, d=None):
     return theta
 
 
-def _check_batch(theta, phis):
-    """Validate theta (d, 1) against phis (N, d, A) without ever broadcasting."""
+def _check_phis(theta, phis, batched):
+    """Validate theta (d, 1) against phis (N, d, A) if batched, else (d, A); never broadcast."""
     theta = _check_theta(theta)
     phis = np.asarray(phis)
-    if phis.ndim != 3 or phis.shape[1] != theta.shape[0]:
-        raise ValueError(
-            f"phis must have shape (N, {theta.shape[0]}, A) to match theta {theta.shape}, "
-            f"got {phis.shape}")
-    return theta, phis
-
-
-def _check_single(theta, phis):
-    """Validate theta (d, 1) against phis (d, A) without ever broadcasting."""
-    theta = _check_theta(theta)
-    phis = np.asarray(phis)
-    if phis.ndim != 2 or phis.shape[0] != theta.shape[0]:
-        raise ValueError(
-            f"phis must have shape ({theta.shape[0]}, A) to match theta {theta.shape}, "
-            f"got {phis.shape}")
+    ndim, d_axis = (3, 1) if batched else (2, 0)
+    if phis.ndim != ndim or phis.shape[d_axis] != theta.shape[0]:
+        expected = f"({'N, ' if batched else ''}{theta.shape[0]}, A)"
+        raise ValueError(f"phis must have shape {expected} to match theta {theta.shape}, got {phis.shape}")
     return theta, phis
 
 
@@ -142,7 +131,7 @@ def compute_action_distribution_batch(theta, phis):
     Returns:
         (N, A) array of action probabilities, softmax over a of theta^T phi(s_n, a).
     """
-    theta, phis = _check_batch(theta, phis)
+    theta, phis = _check_phis(theta, phis, batched=True)
     logits = theta[:, 0] @ phis  # (N, A)
     return compute_softmax(logits, axis=1)
 
@@ -157,7 +146,7 @@ def compute_action_distribution(theta, phis):
     Returns:
         (1, A) array of action probabilities.
     """
-    theta, phis = _check_single(theta, phis)
+    theta, phis = _check_phis(theta, phis, batched=False)
     return compute_action_distribution_batch(theta, phis[None])
 
 
@@ -175,7 +164,7 @@ def compute_log_softmax_grad_batch(theta, phis, actions):
     Returns:
         (N, d) array, row n is the gradient for (s_n, a_n).
     """
-    theta, phis = _check_batch(theta, phis)
+    theta, phis = _check_phis(theta, phis, batched=True)
     actions = np.asarray(actions)
     n, _, num_actions = phis.shape
     if actions.shape != (n,) or not np.issubdtype(actions.dtype, np.integer):
@@ -199,7 +188,7 @@ def compute_log_softmax_grad(theta, phis, action_idx):
     Returns:
         (d, 1) array.
     """
-    theta, phis = _check_single(theta, phis)
+    theta, phis = _check_phis(theta, phis, batched=False)
     grad = compute_log_softmax_grad_batch(theta, phis[None], np.array([action_idx]))
     return grad.reshape(-1, 1)
 
