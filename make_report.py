@@ -188,7 +188,7 @@ def sweep_figure(report, param, values, envs, name, title):
     fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
     for col, env in enumerate(present):
         rows, curves = data[env]
-        labels = [v for v in dict.fromkeys(r["value"] for r in rows)]
+        labels = list(dict.fromkeys(r["value"] for r in rows))
         ax = axes[0, col]
         means = []
         for i, value in enumerate(labels):
