@@ -27,9 +27,10 @@ from common import atomic_path, plt, read_csv, save_figure
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANSWERS = os.path.join(HERE, "answers")
 ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
-SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.25, 0.5, 1.0]}
+SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.0, 0.25, 0.5, 1.0]}
 ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
 NPG_TARGET = 190
+TEXT_WIDTH_PT = 520  # about A4's width less fpdf2's 1 cm margins, in points
 
 
 def rel(path):
@@ -46,14 +47,16 @@ class Report:
 
     def __init__(self):
         self.lines = []
+        self.widths = {}  # figure file -> its width in the PDF, as a fraction of the text width
 
     def add(self, *lines):
         self.lines.extend(lines)
         self.lines.append("")
 
-    def figure(self, fig, name, caption):
+    def figure(self, fig, name, caption, width=1.0):
         path = os.path.join(ANSWERS, name)
         save_figure(fig, path)
+        self.widths[name] = width
         self.add(f"![{caption}]({name})", f"*{caption}*")
 
     def missing(self, what, command):
@@ -152,7 +155,7 @@ def section_ppo_env(report, env_id, blocks, record):
         ax.legend(loc="lower right")
         report.figure(fig, f"fig_curve_{env_id}.png",
                       f"Learning curve of the committed model (`python ppo.py --env {env_id}`, "
-                      f"log learned_policy/{env_id}/metrics.csv).")
+                      f"log learned_policy/{env_id}/metrics.csv).", width=0.65)
 
     rows = record.get(env_id, [])
     report.add(f"Configurations tried ({len(rows)}, from `tuning_record` in hyperparameters.yaml, written by "
@@ -169,6 +172,12 @@ def section_ppo_env(report, env_id, blocks, record):
 
 
 # --- Section 2.7 -----------------------------------------------------------------------------
+
+def sweep_values(rows):
+    """The values a sweep tried, in increasing order (numbers), or as first run (true/false)."""
+    values = list(dict.fromkeys(r["value"] for r in rows))
+    return sorted(values) if all(isinstance(v, float) for v in values) else values
+
 
 def sweep_rows(env_id, param):
     return load(f"answers/sweeps/{env_id}__{param}.csv"), load(f"answers/sweeps/{env_id}__{param}__curves.csv")
@@ -188,7 +197,7 @@ def sweep_figure(report, param, values, envs, name, title):
     fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
     for col, env in enumerate(present):
         rows, curves = data[env]
-        labels = list(dict.fromkeys(r["value"] for r in rows))
+        labels = sweep_values(rows)
         ax = axes[0, col]
         means = []
         for i, value in enumerate(labels):
@@ -216,8 +225,10 @@ def sweep_figure(report, param, values, envs, name, title):
         ax.legend(fontsize=8)
     axes[0, 0].legend(fontsize=8)
     seeds = sorted({int(r["seed"]) for env in present for r in data[env][0]})
-    report.figure(fig, name, f"{title} Seeds {seeds}; each point one training seed. Made by "
-                  f"`python sweeps.py --env <env> --param {param} --values ... --seeds 0-2`.")
+    commands = "; ".join(f"`python sweeps.py --env {env} --param {param} --values "
+                         f"{' '.join(fmt_value(v) for v in sweep_values(data[env][0]))} --seeds 0-2`" for env in present)
+    report.figure(fig, name, f"{title} Training seeds {seeds}; each point is one training seed's 100-episode "
+                  f"score, each curve the mean of the seeds' rolling training return. Made by {commands}.")
 
 
 def summary_table(report, summary, param):
@@ -229,29 +240,32 @@ def summary_table(report, summary, param):
 
 
 def ablation_rows(report):
-    """Each ablation's runs beside the final block's runs on the same training seeds.
+    """Each ablation's runs, below the final block's runs on the same training seeds.
 
-    The final block's runs come from the seed benchmark: a run is fixed by its config and seed,
-    so training them again for the ablation would only repeat those numbers.
+    The final block's runs come from the seed benchmark: a run is fixed by its config and seed
+    (the sweeps' runs of the final block repeat the benchmark's scores to the last digit), so
+    training them again for the ablation would only repeat those numbers.
     """
     table = []
     for env, params in ABLATIONS.items():
         bench = load(f"answers/bench/{env}.csv")
+        groups, seeds = [], set()
         for param in params:
             rows, _ = sweep_rows(env, param)
             if rows is None or bench is None:
                 report.missing(f"the {param} ablation on {env}",
                                f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
                 continue
-            seeds = {int(r["seed"]) for r in rows}
-            groups = [("none (final block)", [r for r in bench if int(r["seed"]) in seeds])]
-            groups += [(f"{param}={value}", [r for r in rows if r["value"] == value])
-                       for value in dict.fromkeys(r["value"] for r in rows)]
-            for label, runs in groups:
-                scores = [r["score"] for r in runs]
-                steps = [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None]
-                table.append([env, label, f"{np.mean(scores):.2f}", f"{np.min(scores):.2f}", len(scores),
-                              f"{np.median(steps):,.0f} ({len(steps)}/{len(runs)})" if steps else "never"])
+            seeds |= {int(r["seed"]) for r in rows}
+            groups += [(f"{param}={value}", [r for r in rows if r["value"] == value]) for value in sweep_values(rows)]
+        if not groups:
+            continue
+        groups.insert(0, ("none (final block)", [r for r in bench if int(r["seed"]) in seeds]))
+        for label, runs in groups:
+            scores = [r["score"] for r in runs]
+            steps = [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None]
+            table.append([env, label, f"{np.mean(scores):.2f}", f"{np.min(scores):.2f}", len(scores),
+                          f"{np.median(steps):,.0f} ({len(steps)}/{len(runs)})" if steps else "never"])
     return table
 
 
@@ -308,6 +322,74 @@ def gamma_sentence(rows):
                     f"{len(scores)} training seeds (trial {widest['trial']})")
     return "; ".join(text) + ". With 50-step episodes and a reward available at every step, a shorter " \
         "horizon lowers the variance of the returns the critic must fit."
+
+
+def one_factor_summary():
+    """{env: [(setting, mean score)]} over every one-factor change measured: the entropy and value
+    sweeps and the ablations, each value's mean over its training seeds."""
+    from sweeps import value_label
+    out = {}
+    for env in ENVS:
+        final = ppo.load_hyperparameters(env)
+        for param in list(SWEEPS) + ABLATIONS.get(env, []):
+            rows, _ = sweep_rows(env, param)
+            for value in sweep_values(rows or []):
+                scores = [r["score"] for r in rows if r["value"] == value]
+                is_final = param in final and value == value_label(final[param])
+                setting = "final block" if is_final else f"{param}={fmt_value(value)}"
+                if setting not in dict(out.get(env, [])):  # each sweep repeats the final block
+                    out.setdefault(env, []).append((setting, float(np.mean(scores))))
+    return out
+
+
+def sensitivity_table(report, summary):
+    """One row per env: how far one-factor changes moved the mean score, relative to the target."""
+    rows, spans = [], {}
+    for env, settings in summary.items():
+        target = ppo.TARGETS[env]
+        low, high = min(settings, key=lambda s: s[1]), max(settings, key=lambda s: s[1])
+        spans[env] = (high[1] - low[1]) / abs(target)
+        rows.append([env, len(settings), f"{sum(m >= target for _, m in settings)}/{len(settings)}",
+                     f"{low[1]:.2f} ({low[0]})", f"{high[1]:.2f} ({high[0]})", f"{100 * spans[env]:.0f}%"])
+    report.table(["env", "one-factor settings", "mean at target", "worst mean", "best mean",
+                  "best - worst, % of abs(target)"], rows)
+    return spans
+
+
+def policy_facts():
+    """{env: facts} read from each committed model's training log: how stochastic the policy is at the
+    start and the end (mean of the last 10 iterations), and how much of the return variance the critic explains."""
+    import gymnasium as gym
+    facts = {}
+    for env in ENVS:
+        metrics = load(f"learned_policy/{env}/metrics.csv")
+        if metrics is None:
+            continue
+        space = gym.make(env).action_space
+        last = metrics[-10:]
+        fact = {"entropy_start": metrics[0]["entropy"], "entropy_end": float(np.mean([m["entropy"] for m in last])),
+                "ev_end": float(np.mean([m["explained_variance"] for m in last]))}
+        if isinstance(space, gym.spaces.Discrete):
+            fact["max_entropy"] = float(np.log(space.n))
+        else:  # a diagonal Gaussian's entropy is sum(log std) + d/2 log(2 pi e): invert for the mean log std
+            dims = int(np.prod(space.shape))
+            to_std = lambda h: float(np.exp(h / dims - 0.5 * np.log(2 * np.pi * np.e)))  # noqa: E731
+            fact["std_start"], fact["std_end"] = to_std(fact["entropy_start"]), to_std(fact["entropy_end"])
+        facts[env] = fact
+    return facts
+
+
+def policy_sentence(facts):
+    """How stochastic each trained policy stayed, in words."""
+    parts = []
+    for env, f in facts.items():
+        if "max_entropy" in f:
+            parts.append(f"{env} {f['entropy_end']:.2f} nats, {100 * f['entropy_end'] / f['max_entropy']:.0f}% "
+                         f"of the uniform policy's {f['max_entropy']:.2f}")
+        else:
+            parts.append(f"{env} an action std of {f['std_end']:.3f}, down from {f['std_start']:.2f}")
+    return ("Entropy of the committed policies over their last 10 training iterations "
+            "(learned_policy/<env>/metrics.csv): " + "; ".join(parts) + ".")
 
 
 def section_analysis(report, record):
@@ -410,7 +492,7 @@ def sweep_figure_data(param):
         rows, _ = sweep_rows(env, param)
         if rows is None:
             continue
-        for value in dict.fromkeys(r["value"] for r in rows):
+        for value in sweep_values(rows):
             scores = [r["score"] for r in rows if r["value"] == value]
             out.setdefault(env, {})[value] = (float(np.mean(scores)), float(np.min(scores)), len(scores))
     return out
@@ -437,7 +519,7 @@ def tuning_spread(report, record):
     ax.grid(alpha=0.3)
     report.figure(fig, "fig_tuning_spread.png", "Spread of evaluation scores across the configurations tried "
                   "(tuning_record in hyperparameters.yaml, written by tune.py and sweeps.py). Dashed: the "
-                  "CartPole/LunarLander target (+1); dotted: the Reacher target (-1).")
+                  "CartPole/LunarLander target (+1); dotted: the Reacher target (-1).", width=0.75)
     report.table(["env", "configs scored", "worst", "median", "best", "reaching the target"],
                  [[env, n, f"{lo:.2f}", f"{med:.2f}", f"{hi:.2f}", f"{ok}/{n}"]
                   for env, (n, lo, med, hi, ok) in spread.items()])
@@ -490,7 +572,7 @@ def build_markdown():
     for env in ENVS:
         section_ppo_env(report, env, config, record)
     section_analysis(report, record)
-    return "\n".join(report.lines)
+    return "\n".join(report.lines), report.widths
 
 
 def _sized_table(match):
@@ -500,21 +582,22 @@ def _sized_table(match):
     rows = re.findall(r"<tr>(.*?)</tr>", table, flags=re.S)
     cells = [re.findall(r"<t[hd][^>]*>(.*?)</t[hd]>", row, flags=re.S) for row in rows]
     columns = max(len(row) for row in cells)
-    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 60) for row in cells if c < len(row)) + 4
+    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 150) for row in cells if c < len(row)) + 4
                for c in range(columns)]
     widths = iter(round(100 * n / sum(longest)) for n in longest)
     return re.sub(r"<th>", lambda _: f'<th width="{next(widths)}%">', table, count=columns)
 
 
-def write_pdf(markdown_text, path):
-    """Markdown -> HTML -> PDF with fpdf2; images scaled to the page width."""
+def write_pdf(markdown_text, path, widths=None):
+    """Markdown -> HTML -> PDF with fpdf2; each image at its fraction of the text width (default all)."""
     import markdown
     from fpdf import FPDF
 
     html = markdown.markdown(markdown_text, extensions=["tables", "fenced_code"])
     html = re.sub(r"<table>.*?</table>", _sized_table, html, flags=re.S)
     html = re.sub(r'<img alt="([^"]*)" src="([^"]+)" />',
-                  lambda m: f'<img src="{os.path.join(ANSWERS, m.group(2))}" width="520">', html)
+                  lambda m: f'<img src="{os.path.join(ANSWERS, m.group(2))}" '
+                            f'width="{round(TEXT_WIDTH_PT * (widths or {}).get(m.group(2), 1.0))}">', html)
     pdf = FPDF(format="A4")
     # fpdf2's sentinel for "no date": the same logs then give the same bytes.
     pdf.set_creation_date(datetime.datetime(1969, 12, 31, 19, 0, 0, tzinfo=datetime.timezone.utc))
@@ -529,11 +612,11 @@ def write_pdf(markdown_text, path):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.parse_args(argv)
-    text = build_markdown()
+    text, widths = build_markdown()
     md_path = os.path.join(ANSWERS, "answers.md")
     with atomic_path(md_path) as tmp, open(tmp, "w") as f:
         f.write(text)
-    write_pdf(text, os.path.join(ANSWERS, "answers.pdf"))
+    write_pdf(text, os.path.join(ANSWERS, "answers.pdf"), widths)
     update_readme()
     print(f"wrote {rel(md_path)}, answers/answers.pdf and the results table of README.md")
     return 0
