@@ -786,6 +786,29 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+  - trial: 33
+    source: sweep vf_coef
+    state: complete
+    score_mean: 123.65
+    pruned_at: null
+    scores: [100.02, 121.76, 149.17]
+    seeds_passed: 0
+    train_s_median: 7.9
+    config:
+      epochs: 80
+      num_envs: 16
+      gamma: 0.995
+      gae_lambda: 0.98
+      lr: 0.001
+      num_steps: 64
+      minibatch_size: 512
+      clip_ratio: 0.2
+      ent_coef: 0.0
+      vf_coef: 0
+      update_epochs: 10
+      anneal_lr: true
+      obs_norm: true
+      hidden_sizes: [128, 128]
   LunarLander-v2:
   - trial: 1
     source: given
@@ -847,6 +870,56 @@ tuning_record:
     train_s_median: 91.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 7
+    source: sweep ent_coef
+    state: complete
+    score_mean: 243.61
+    pruned_at: null
+    scores: [246.84, 252.15, 231.84]
+    seeds_passed: 3
+    train_s_median: 91.7
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 8
+    source: sweep ent_coef
+    state: complete
+    score_mean: 238.9
+    pruned_at: null
+    scores: [271.99, 179.6, 265.11]
+    seeds_passed: 2
+    train_s_median: 94.6
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 9
+    source: sweep ent_coef
+    state: complete
+    score_mean: 156.2
+    pruned_at: null
+    scores: [161.11, 145.36, 162.14]
+    seeds_passed: 0
+    train_s_median: 93.0
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 10
+    source: sweep vf_coef
+    state: complete
+    score_mean: 256.32
+    pruned_at: null
+    scores: [267.59, 256.06, 245.3]
+    seeds_passed: 3
+    train_s_median: 89.3
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 1.0, update_epochs: 8, anneal_lr: true, obs_norm: true}
+  - trial: 11
+    source: sweep vf_coef
+    state: complete
+    score_mean: 46.84
+    pruned_at: null
+    scores: [-77.3, 104.14, 113.7]
+    seeds_passed: 0
+    train_s_median: 83.4
+    config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0, update_epochs: 8, anneal_lr: true, obs_norm: true}
   Reacher-v4:
   - trial: 0
     source: given
@@ -891,4 +964,125 @@ tuning_record:
     train_s_median: 156.9
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 4
+    source: sweep ent_coef
+    state: complete
+    score_mean: -3.93
+    pruned_at: null
+    scores: [-3.92, -3.91, -3.94]
+    seeds_passed: 3
+    train_s_median: 162.5
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 5
+    source: sweep ent_coef
+    state: complete
+    score_mean: -3.91
+    pruned_at: null
+    scores: [-3.98, -3.9, -3.85]
+    seeds_passed: 3
+    train_s_median: 153.3
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 6
+    source: sweep ent_coef
+    state: complete
+    score_mean: -3.87
+    pruned_at: null
+    scores: [-3.91, -3.85, -3.84]
+    seeds_passed: 3
+    train_s_median: 162.0
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 7
+    source: sweep vf_coef
+    state: complete
+    score_mean: -3.9
+    pruned_at: null
+    scores: [-3.96, -3.86, -3.89]
+    seeds_passed: 3
+    train_s_median: 166.6
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.25, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 8
+    source: sweep ent_coef
+    state: complete
+    score_mean: -3.87
+    pruned_at: null
+    scores: [-3.92, -3.8, -3.88]
+    seeds_passed: 3
+    train_s_median: 160.0
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 9
+    source: sweep vf_coef
+    state: complete
+    score_mean: -3.93
+    pruned_at: null
+    scores: [-3.92, -3.91, -3.94]
+    seeds_passed: 3
+    train_s_median: 164.3
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 10
+    source: sweep obs_norm
+    state: complete
+    score_mean: -4.4
+    pruned_at: null
+    scores: [-4.52, -4.24, -4.43]
+    seeds_passed: 3
+    train_s_median: 165.5
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: false, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 11
+    source: sweep vf_coef
+    state: complete
+    score_mean: -3.89
+    pruned_at: null
+    scores: [-3.93, -3.87, -3.87]
+    seeds_passed: 3
+    train_s_median: 176.7
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 1.0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: -1.0}
+  - trial: 12
+    source: sweep init_log_std
+    state: complete
+    score_mean: -3.98
+    pruned_at: null
+    scores: [-4.06, -3.97, -3.9]
+    seeds_passed: 3
+    train_s_median: 156.7
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
+      init_log_std: 0.0}
+  - trial: 13
+    source: sweep reward_scale
+    state: complete
+    score_mean: -3.92
+    pruned_at: null
+    scores: [-4.0, -3.78, -3.99]
+    seeds_passed: 3
+    train_s_median: 146.4
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: false,
+      init_log_std: -1.0}
+  - trial: 14
+    source: sweep vf_coef
+    state: complete
+    score_mean: -6.68
+    pruned_at: null
+    scores: [-6.84, -6.3, -6.91]
+    seeds_passed: 3
+    train_s_median: 155.0
+    config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
+      clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}

@@ -154,13 +154,18 @@ def section_ppo_env(report, env_id, blocks, record):
         ax.grid(alpha=0.3)
         ax.legend(loc="lower right")
         report.figure(fig, f"fig_curve_{env_id}.png",
-                      f"Learning curve of the committed model (`python ppo.py --env {env_id}`, "
+                      f"Learning curve of the committed model (`python ppo.py --env {env_id}`, training seed "
+                      f"{final.get('seed', 42)} from the block, "
                       f"log learned_policy/{env_id}/metrics.csv).", width=0.65)
 
     rows = record.get(env_id, [])
-    report.add(f"Configurations tried ({len(rows)}, from `tuning_record` in hyperparameters.yaml, written by "
-               "tune.py and sweeps.py; score = mean over the trial's seeds of the 100-episode evaluation; pruned "
-               "trials were stopped by the median rule and show their training return instead):")
+    report.add(f"Configurations tried ({len(rows)}, from `tuning_record` in hyperparameters.yaml). The source "
+               "names the command that ran the trial: *search* `python tune.py --env_id {env} --num_trials ...`, "
+               "*given* `python tune.py --env_id {env} --try name=value ...`, *sweep* `python sweeps.py` (see "
+               "2.7), *benchmark* `python bench_ppo.py --env {env} --seeds 0-9`. A trial with n scores trained "
+               "seeds 0 to n-1 (`--seeds`, default 0-2); its score is the mean over them of the 100-episode "
+               "evaluation. Pruned trials were stopped by the median rule and show their training return "
+               "instead:".replace("{env}", env_id))
     report.table(["trial", "source", "score", "seeds >= target", "train s", "differs from the final block by"],
                  [[r["trial"], r["source"],
                    f"{r['score_mean']:.2f}" if r["score_mean"] is not None
@@ -236,6 +241,8 @@ def summary_table(report, summary, param):
     for env, by_value in summary.items():
         for value, (mean, low, n) in by_value.items():
             rows.append([env, value, f"{mean:.2f}", f"{low:.2f}", n])
+    if rows:
+        report.add(f"The runs of the figure (commands in its caption), each value's mean over training seeds 0-2:")
     report.table(["env", param, "mean score", "worst seed", "seeds"], rows)
 
 
@@ -325,8 +332,9 @@ def gamma_sentence(rows):
 
 
 def one_factor_summary():
-    """{env: [(setting, mean score)]} over every one-factor change measured: the entropy and value
-    sweeps and the ablations, each value's mean over its training seeds."""
+    """{env: [(setting, mean score, seeds below the target, seeds)]} over every one-factor change measured:
+    the entropy and value sweeps and the ablations. vf_coef = 0 is left out: it does not tune the critic, it
+    removes it, and the value-function section treats it on its own."""
     from sweeps import value_label
     out = {}
     for env in ENVS:
@@ -335,10 +343,13 @@ def one_factor_summary():
             rows, _ = sweep_rows(env, param)
             for value in sweep_values(rows or []):
                 scores = [r["score"] for r in rows if r["value"] == value]
+                if param == "vf_coef" and value == 0.0:
+                    continue
                 is_final = param in final and value == value_label(final[param])
                 setting = "final block" if is_final else f"{param}={fmt_value(value)}"
-                if setting not in dict(out.get(env, [])):  # each sweep repeats the final block
-                    out.setdefault(env, []).append((setting, float(np.mean(scores))))
+                if setting not in [s[0] for s in out.get(env, [])]:  # each sweep repeats the final block
+                    below = sum(x < ppo.TARGETS[env] for x in scores)
+                    out.setdefault(env, []).append((setting, float(np.mean(scores)), below, len(scores)))
     return out
 
 
@@ -349,11 +360,17 @@ def sensitivity_table(report, summary):
         target = ppo.TARGETS[env]
         low, high = min(settings, key=lambda s: s[1]), max(settings, key=lambda s: s[1])
         spans[env] = (high[1] - low[1]) / abs(target)
-        rows.append([env, len(settings), f"{sum(m >= target for _, m in settings)}/{len(settings)}",
+        rows.append([env, len(settings), f"{sum(s[1] >= target for s in settings)}/{len(settings)}",
+                     f"{sum(s[2] == 0 for s in settings)}/{len(settings)}",
                      f"{low[1]:.2f} ({low[0]})", f"{high[1]:.2f} ({high[0]})", f"{100 * spans[env]:.0f}%"])
-    report.table(["env", "one-factor settings", "mean at target", "worst mean", "best mean",
-                  "best - worst, % of abs(target)"], rows)
+    report.table(["env", "one-factor settings", "mean at target", "every seed at target", "worst mean",
+                  "best mean", "best - worst, % of abs(target)"], rows)
     return spans
+
+
+def gaussian_std(entropy, dims):
+    """The geometric-mean std of a diagonal Gaussian with this entropy: H = sum(log std) + d/2 log(2 pi e)."""
+    return float(np.exp(entropy / dims - 0.5 * np.log(2 * np.pi * np.e)))
 
 
 def policy_facts():
@@ -368,13 +385,14 @@ def policy_facts():
         space = gym.make(env).action_space
         last = metrics[-10:]
         fact = {"entropy_start": metrics[0]["entropy"], "entropy_end": float(np.mean([m["entropy"] for m in last])),
-                "ev_end": float(np.mean([m["explained_variance"] for m in last]))}
+                "ev_end": float(np.mean([m["explained_variance"] for m in last])),
+                "ev_mean": float(np.mean([m["explained_variance"] for m in metrics]))}
         if isinstance(space, gym.spaces.Discrete):
             fact["max_entropy"] = float(np.log(space.n))
-        else:  # a diagonal Gaussian's entropy is sum(log std) + d/2 log(2 pi e): invert for the mean log std
+        else:
             dims = int(np.prod(space.shape))
-            to_std = lambda h: float(np.exp(h / dims - 0.5 * np.log(2 * np.pi * np.e)))  # noqa: E731
-            fact["std_start"], fact["std_end"] = to_std(fact["entropy_start"]), to_std(fact["entropy_end"])
+            fact["std_start"] = gaussian_std(fact["entropy_start"], dims)
+            fact["std_end"] = gaussian_std(fact["entropy_end"], dims)
         facts[env] = fact
     return facts
 
@@ -387,54 +405,200 @@ def policy_sentence(facts):
             parts.append(f"{env} {f['entropy_end']:.2f} nats, {100 * f['entropy_end'] / f['max_entropy']:.0f}% "
                          f"of the uniform policy's {f['max_entropy']:.2f}")
         else:
-            parts.append(f"{env} an action std of {f['std_end']:.3f}, down from {f['std_start']:.2f}")
+            parts.append(f"{env} {f['entropy_end']:.2f} nats, a geometric-mean action std of {f['std_end']:.3f} "
+                         f"(it was {f['std_start']:.2f} in the first iteration)")
     return ("Entropy of the committed policies over their last 10 training iterations "
-            "(learned_policy/<env>/metrics.csv): " + "; ".join(parts) + ".")
+            "(`learned_policy/<env>/metrics.csv`): " + "; ".join(parts) + ".")
+
+
+def episodes_to_target(env):
+    """(iteration, env steps, episodes) when the committed model's rolling training mean first met the target."""
+    metrics = load(f"learned_policy/{env}/metrics.csv") or []
+    first = next((m for m in metrics if m["mean_return"] >= ppo.TARGETS[env]), None)
+    return None if first is None else (int(first["iteration"]), int(first["env_steps"]), int(first["episodes"]))
+
+
+SENSITIVITY_READING = (
+    "Reading: which env needed the most tuning depends on what is counted. By the width of the good region, "
+    "LunarLander: it is the only env where a moderate change of one coefficient cost the target on some seeds "
+    "or all. With an 8-d state, 4 actions, episodes of up to 1000 steps and a +-100 bonus at the very end, "
+    "both the randomness kept in the policy and the weight of the critic decide whether the lander learns to "
+    "touch down within the budget. By the number of configurations, CartPole, for another reason: with a 4-d "
+    "state, 2 actions and a reward every step, nearly every configuration learns it, but its target sits at "
+    "97.5% of the maximum under a stochastic evaluation, so tuning there bought reliability across 10 seeds, "
+    "not learning. Reacher met its target with every configuration tried; with its 11-d state and continuous "
+    "action, the score moved by a few tenths with scale and horizon choices (observation normalisation, gamma) "
+    "and not with the loss coefficients, as long as the critic was trained."
+)
+
+
+def action_space_reading():
+    """Discrete vs. continuous: the adaptations' measured worth, and the seed-to-seed consistency."""
+    spreads = []
+    for env in ENVS:
+        bench = load(f"answers/bench/{env}.csv")
+        if bench:
+            scores = [r["score"] for r in bench]
+            spreads.append(f"{env} {np.std(scores):.2f} ({100 * np.std(scores) / abs(ppo.TARGETS[env]):.1f}% of "
+                           "abs(target))")
+    return (
+        "Reading: the algorithm needed no adaptation; the policy head did. The clipped loss, GAE, the value "
+        "target and the update loop are the same code for both action spaces, and none of the three scaling "
+        "choices was needed to reach -7: removing any one of them leaves the score well above it, and only "
+        "observation normalisation is worth more than the seed-to-seed spread (Reacher's 11 inputs mix the "
+        "sines and cosines of two joint angles, the target's position, two angular velocities and the "
+        "fingertip-to-target vector, on different scales). The horizon mattered "
+        "more than any of them (gamma, above). Across 10 training seeds the std of the benchmark scores is "
+        + ", ".join(spreads) + ": the continuous policy's results vary far less than LunarLander's (CartPole's "
+        "are pressed against the 200 ceiling). Reacher's reward is dense and every episode has the same 50 "
+        "steps, so there is no rare terminal event to catch, unlike LunarLander's landing."
+    )
+
+
+def value_reading(facts):
+    """What the value sweep and the critics' explained variance say about the critic's importance."""
+    ev = ", ".join(f"{env} {f['ev_mean']:.2f} over the whole run and {f['ev_end']:.2f} over the last 10 "
+                   "iterations" for env, f in facts.items())
+    untrained = []
+    for env in ENVS:
+        rows, _ = sweep_rows(env, "vf_coef")
+        scores = [r["score"] for r in rows or [] if r["value"] == 0.0]
+        if scores:
+            untrained.append(f"{env} {np.mean(scores):.2f} (worst seed {min(scores):.2f}, target "
+                             f"{ppo.TARGETS[env]:g})")
+    return (
+        "Reading: vf_coef = 0 is the informative value, because it leaves the critic at its random "
+        "initialisation, so GAE runs on untrained values and the advantages are little more than normalised "
+        "discounted returns: " + ("; ".join(untrained) if untrained else "not measured yet") + ". "
+        "The fraction of the return targets' variance the committed models' critics explain "
+        f"(`learned_policy/<env>/metrics.csv`): {ev}. " + VALUE_READING
+    )
+
+
+VALUE_READING = (
+    "So the critic matters on all three envs, and its coefficient above zero matters only on LunarLander. "
+    "Explained variance is not the measure of a critic's use: CartPole's critic explains little of its "
+    "targets' variance, yet training without it falls far short of the target. A likely reason: even a "
+    "critic that tracks "
+    "little more than the level of the return as the policy improves, and bootstraps the value at the "
+    "200-step time limit instead of treating it as a crash, changes the advantages a great deal. "
+    "LunarLander needs the most from its critic: its returns run over up to 1000 steps at gamma 0.999 and "
+    "swing by hundreds of points with the landing or crash at the end, so without a baseline the advantage "
+    "of an early action is buried in that noise. Reacher's targets are the easiest to fit (dense reward, "
+    "gamma 0.95, an effective horizon of about 20 steps), and its untrained-critic runs are the only ones "
+    "that still reach their target, though far below the final block. Why the coefficient's size matters so little: the actor and the critic are "
+    "separate networks, and Adam divides each parameter's step by a running estimate of its own gradient's "
+    "size, so a constant factor on the critic's loss cancels out (up to Adam's epsilon). It acts only through the gradient-norm "
+    "clip (max_grad_norm 0.5), which is applied to both networks' gradients together, so a larger critic "
+    "share of that norm shrinks the actor's step on that minibatch. That is the only channel by which 0.25, "
+    "0.5 and 1.0 can differ, and LunarLander, with the largest value errors, is where they did."
+)
+
+ENTROPY_READING = (
+    "Reading: exploration mattered most on LunarLander, and there as a cost, not a need. Its 4 actions start "
+    "uniform and 16 envs run in parallel, so the policy's own randomness already finds the landing pad; "
+    "a strong bonus keeps the policy from committing to the precise sequence of engine firings a soft landing "
+    "takes, and every crash costs 100. CartPole is indifferent: its trained policy stays close to random "
+    "anyway (the entropy above), because balancing tolerates a wrong push now and then. Reacher is "
+    "indifferent too, for another reason: for a Gaussian, the bonus adds a constant ent_coef per action "
+    "dimension to the gradient of the log-std whatever the current std, while the policy-gradient term "
+    "(with advantages normalised to unit scale per minibatch) and a reward that charges for every wasted "
+    "movement pull the other way; from 0 to 0.05 the scores stayed within the seed-to-seed spread. Exploration in Reacher comes from "
+    "the Gaussian's initial std instead, which the init_log_std ablation above measures: starting at std 1 "
+    "instead of 0.37 reached the target later, at about the same final score."
+)
+
+
+def sample_reading(facts):
+    """Why the envs need the samples they do, weighed against the measured episode counts."""
+    firsts = {env: episodes_to_target(env) for env in ENVS}
+    by_episodes = sorted((env for env in ENVS if firsts[env]), key=lambda env: firsts[env][2])
+    counted = ", ".join(f"{env} {firsts[env][2]:,}" for env in by_episodes)
+    reacher = facts.get("Reacher-v4", {})
+    shrink = reacher["std_start"] / reacher["std_end"] if "std_end" in reacher else None
+    return (
+        "Counted in episodes instead (the committed models, one seed each), the order is " + counted + ". "
+        "CartPole has the smallest problem on every axis: a 4-d state, two actions, a reward at every step "
+        "and a policy that can stay far from deterministic (above), so a few hundred episodes suffice. LunarLander needs the "
+        "most steps: its episodes run to 1000 steps, and the +-100 bonus for landing or crashing comes only at "
+        "the end, so with gamma 0.999 the credit for a landing has to travel back over hundreds of steps, and "
+        "the agent must first find out, by exploring, that touching down gently pays more than hovering. "
+        "Reacher's reward is dense and its episodes short (exactly 50 steps), which keeps its step count "
+        f"moderate, but it needs {'the most' if by_episodes[-1:] == ['Reacher-v4'] else 'many'} episodes: "
+        "the policy has to place a continuous 2-d action precisely in an 11-d state"
+        + (f" (and, over its training, shrinks its noise by a factor of {shrink:.0f})" if shrink else "")
+        + ", and every episode is a fresh target position, so each one teaches only a little."
+    )
 
 
 def section_analysis(report, record):
+    facts = policy_facts()
     report.add("## 2.7 Analysis",
                "Each answer rests on the experiments shown with it: the tuning record (all configurations tried), "
                "one-factor sweeps around the final blocks (3 training seeds per value, 100 evaluation episodes "
                "per seed) and the 10-seed benchmarks. The environments differ in: " +
-               "; ".join(f"**{env}**: {facts}" for env, facts in ENV_FACTS.items()) + ".")
+               "; ".join(f"**{env}**: {facts}" for env, facts in ENV_FACTS.items()) + ". " + policy_sentence(facts)
+               + " So the trained CartPole policy is still far from deterministic in the states it visits: many "
+               "policies reach 200; the LunarLander policy is half-way to deterministic; the Reacher policy ends "
+               "almost deterministic, as a reward that charges for distance at every step demands.")
     ent = sweep_figure_data("ent_coef")
     vf = sweep_figure_data("vf_coef")
+    section_sensitivity(report, record)
+    section_action_spaces(report, facts)
+    section_sample_efficiency(report, facts)
+    sweep_section(report, "Exploration vs. exploitation: the entropy coefficient", "ent_coef", ent,
+                  ENTROPY_READING)
+    sweep_section(report, "Value function importance: the value coefficient", "vf_coef", vf,
+                  value_reading(facts))
 
+
+def section_sensitivity(report, record):
     report.add("### Hyperparameter sensitivity")
     spread = tuning_spread(report, record)
     lines = [f"{env}: {ok} of {n} scored configurations reach the target (scores {lo:.2f} to {hi:.2f}, "
              f"median {med:.2f})" for env, (n, lo, med, hi, ok) in spread.items()]
-    one_factor = {}
-    for env in ENVS:
-        values = list(ent.get(env, {}).values()) + list(vf.get(env, {}).values())
-        if values:
-            one_factor[env] = (sum(m >= ppo.TARGETS[env] for m, _, _ in values), len(values))
     report.add("In the tuning record, " + "; ".join(lines) + ". The record mixes a wide random search "
-               "(CartPole, where trials are cheap) with hand-picked steps, so the one-factor sweeps below are "
-               "the fairer comparison: changing only the entropy or the value coefficient kept the mean score "
-               "at the target in " + ", ".join(f"{ok}/{n} cases on {env}" for env, (ok, n) in one_factor.items())
-               + ". " + given_sentence(record.get("CartPole-v0", []), "CartPole-v0") + " Most of the random search's "
-               "CartPole trials were pruned or scored low within its 60,000-step budget. LunarLander kept "
-               "gamma 0.999 throughout (rl-baselines3-zoo's choice for it; a shorter horizon was not tested "
-               "here): the landing bonus arrives at touchdown, hundreds of steps after the actions that earned "
-               "it. Reacher needed the most care: every choice that affects the Gaussian's scale (initial "
-               "log-std, observation and reward scaling) and its horizon shows up directly in a reward that "
-               "charges for noise at each of its 50 steps. The largest gain among the recorded Reacher "
-               "configurations came from the horizon: "
-               + gamma_sentence(record.get("Reacher-v4", [])))
+               "(CartPole, where trials are cheap) with hand-picked steps, so the one-factor changes below "
+               "are the fairer comparison: each changes one value of the final block (the entropy and value "
+               "sweeps without vf_coef = 0, and the ablations of the continuous case), on training seeds 0-2 (answers/sweeps/; the "
+               "commands are given with the figures and the ablation table below).")
+    summary = one_factor_summary()
+    if not summary:
+        return
+    spans = sensitivity_table(report, summary)
+    order = sorted(spans, key=spans.get, reverse=True)
+    below = {env: [f"{s[0]} ({s[2]}/{s[3]} seeds below)" for s in settings if s[2]]
+             for env, settings in summary.items()}
+    report.add(
+        "Measured: relative to the size of its target, one-factor changes moved the mean score most on "
+        f"{order[0]} ({100 * spans[order[0]]:.0f}% of abs(target)) and least on {order[-1]} "
+        f"({100 * spans[order[-1]]:.0f}%); settings with a training seed below the target: "
+        + "; ".join(f"{env}: {', '.join(below[env]) or 'none'}" for env in summary) + ". "
+        + given_sentence(record.get("CartPole-v0", []), "CartPole-v0") + " " + SENSITIVITY_READING + " "
+        "The largest gain among the recorded Reacher configurations came from the horizon: "
+        + gamma_sentence(record.get("Reacher-v4", [])))
 
+
+def section_action_spaces(report, facts):
     report.add("### Discrete vs. continuous action spaces")
-    report.add("The same trainer serves both action spaces; what changes is the policy head and three details "
-               "the continuous case needs: a Gaussian with a state-dependent mean and a learned, state-independent "
-               "log-std (log-probabilities and entropies summed over the 2 action dimensions); the raw Gaussian "
-               "sample is stored and only the env's copy is clipped to [-1, 1], so PPO's ratio uses the density "
-               "the action was drawn from; and an evaluated model clips its own samples, because the grader's "
-               "plain env does not. Removing one of the scaling choices of the final Reacher block, measured "
-               "on the same training seeds as the final block (its row comes from the seed benchmark):")
+    report.add("The same trainer, loss and GAE serve both action spaces; what changes is the policy head and three "
+               "details the continuous case needs: a Gaussian with a state-dependent mean and a learned, "
+               "state-independent log-std (log-probabilities and entropies summed over the 2 action dimensions); "
+               "the raw Gaussian sample is stored and only the env's copy is clipped to [-1, 1], so PPO's ratio "
+               "uses the density the action was drawn from; and an evaluated model clips its own samples, because "
+               "the grader's plain env does not. On top of these, the final Reacher block sets three scaling "
+               "choices. Each row below removes one of them (LunarLander's observation normalisation is shown "
+               "for comparison), on training seeds 0-2, made by `python sweeps.py --env <env> --param <name> "
+               "--values <value> --seeds 0-2` with the row's name=value; the final block's row is the same seeds' "
+               "runs in the seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9`):")
+    rows = ablation_rows(report)
     report.table(["env", "change from the final block", "mean score", "worst seed", "seeds",
-                  "median env steps to target (seeds reaching it)"], ablation_rows(report))
+                  "median env steps to target (seeds reaching it)"], rows)
+    if rows:
+        report.add(action_space_reading())
 
+
+def section_sample_efficiency(report, facts):
     report.add("### Sample efficiency")
     rows, medians = [], {}
     for env in ENVS:
@@ -444,34 +608,20 @@ def section_analysis(report, record):
         steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
         if steps:
             medians[env] = (float(np.median(steps)), len(steps), len(bench))
+        first = episodes_to_target(env)
         rows.append([env, f"{np.median(steps):,.0f}" if steps else "never", f"{min(steps):,.0f}-{max(steps):,.0f}"
                      if steps else "-", f"{np.median([r['env_steps'] for r in bench]):,.0f}",
-                     f"{np.median([r['train_s'] for r in bench]):.1f}"])
+                     f"{np.median([r['train_s'] for r in bench]):.1f}",
+                     "never" if first is None else f"{first[1]:,} steps, {first[2]:,} episodes"])
     report.table(["env", "median env steps until the rolling 100-episode training mean reached the target",
-                  "range over seeds", "env steps trained", "median training s"], rows)
+                  "range over seeds", "env steps trained", "median training s",
+                  "committed model (seed 42): target reached after"], rows)
     if medians:
         order = sorted(medians, key=lambda e: medians[e][0])
-        report.add("Ordered by the env steps the training needed to reach the target (rolling mean of the last 100 "
-                   "training episodes, from `python bench_ppo.py --env <env> --seeds 0-9`): " +
+        report.add("Measured (`python bench_ppo.py --env <env> --seeds 0-9`, rolling mean of the last 100 training "
+                   "episodes; the last column from `learned_policy/<env>/metrics.csv`): ordered by env steps, " +
                    ", ".join(f"{env} {medians[env][0]:,.0f} (reached by {medians[env][1]}/{medians[env][2]} seeds)"
-                             for env in order) + ". "
-                   "CartPole's signal is immediate and dense, and a few thousand episodes of at most 200 steps "
-                   "suffice. LunarLander needs several hundred thousand steps: its 8-d state and long episodes "
-                   "make credit assignment slow, and the large terminal bonus is seen only at episode ends, so "
-                   "each of the 16 envs delivers an informative return only every few hundred steps. Reacher's "
-                   "episodes are short and its reward dense, but a continuous policy must first learn a precise "
-                   "mean and then shrink its noise, which takes longer than learning which discrete action is "
-                   "better; its target of -7 is reached early, while the final block trains on towards -4.")
-
-    sweep_section(report, "Exploration vs. exploitation: the entropy coefficient", "ent_coef", ent,
-                  "Entropy is measured in different units for a Categorical (at most log 2 or log 4 nats) and a "
-                  "Gaussian (unbounded below as the std shrinks), so the same coefficient pushes harder on the "
-                  "continuous policy, and the Reacher reward pays for every bit of leftover noise.")
-    sweep_section(report, "Value function importance: the value coefficient", "vf_coef", vf,
-                  "The actor and the critic are separate networks here, so the coefficient does not trade actor "
-                  "features against critic features; it scales the critic's gradient inside the shared "
-                  "gradient-norm clip and the shared Adam step. Where returns are long and delayed (LunarLander, "
-                  "gamma 0.999) the advantages depend most on an accurate critic.")
+                             for env in order) + ". " + sample_reading(facts))
 
 
 def sweep_section(report, title, param, data, interpretation):
@@ -582,7 +732,7 @@ def _sized_table(match):
     rows = re.findall(r"<tr>(.*?)</tr>", table, flags=re.S)
     cells = [re.findall(r"<t[hd][^>]*>(.*?)</t[hd]>", row, flags=re.S) for row in rows]
     columns = max(len(row) for row in cells)
-    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 150) for row in cells if c < len(row)) + 4
+    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 150) for row in cells if c < len(row)) + 7
                for c in range(columns)]
     widths = iter(round(100 * n / sum(longest)) for n in longest)
     return re.sub(r"<th>", lambda _: f'<th width="{next(widths)}%">', table, count=columns)
