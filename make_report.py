@@ -57,7 +57,7 @@ class Report:
         path = os.path.join(ANSWERS, name)
         save_figure(fig, path)
         self.widths[name] = width
-        self.add(f"![{caption}]({name})", f"*{caption}*")
+        self.add(f"![{caption}]({name})", f"Figure: {caption}")  # no emphasis: fpdf2 would carry it into later tables
 
     def missing(self, what, command):
         self.add(f"> **Not yet measured:** {what}. Run `{command}` and rebuild.")
@@ -174,6 +174,19 @@ def section_ppo_env(report, env_id, blocks, record):
                    "-" if r["seeds_passed"] is None else f"{r['seeds_passed']}/{len(r['scores'])}",
                    "-" if r["train_s_median"] is None else r["train_s_median"],
                    short_config(r["config"], final)] for r in rows])
+    scored = [r for r in rows if r["score_mean"] is not None]
+    best = max(scored, key=lambda r: r["score_mean"], default=None)
+    if best is not None and short_config(best["config"], final) != "(the final block)":
+        text = (f"The highest mean in the record is trial {best['trial']} ({short_config(best['config'], final)}: "
+                f"{best['score_mean']:.2f} over {len(best['scores'])} seeds). The final block was chosen on the "
+                "10-seed benchmark, for the share of seeds reaching the target and the training time; the "
+                "configurations with a higher mean over fewer seeds were not benchmarked on 10 seeds.")
+        if bench is not None:
+            low, high = min(r["score"] for r in bench), max(r["score"] for r in bench)
+            inside = low <= best["score_mean"] <= high
+            text += (f" That mean lies {'inside' if inside else 'outside'} the range of the final block's 10 "
+                     f"benchmark seeds ({low:.2f} to {high:.2f}).")
+        report.add(text)
 
 
 # --- Section 2.7 -----------------------------------------------------------------------------
@@ -212,7 +225,7 @@ def sweep_figure(report, param, values, envs, name, title):
         ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
         ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--", label="target")
         ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
-        ax.set(title=env, xlabel=param, ylabel="evaluation score (100 episodes)")
+        ax.set(title=env, xlabel=param, ylabel="evaluation score (100 episodes)" if col == 0 else None)
         ax.grid(alpha=0.3)
         ax = axes[1, col]
         for i, value in enumerate(labels):
@@ -225,10 +238,11 @@ def sweep_figure(report, param, values, envs, name, title):
             mean = np.nanmean([[m for _, m in r[:length]] for r in runs.values()], axis=0)
             ax.plot(steps, mean, color=f"C{i}", label=f"{param}={value:g}" if isinstance(value, float) else value)
         ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--")
-        ax.set(xlabel="env steps", ylabel="training return (mean of seeds)")
+        ax.set(xlabel="env steps", ylabel="training return (mean of seeds)" if col == 0 else None)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
     seeds = sorted({int(r["seed"]) for env in present for r in data[env][0]})
     commands = "; ".join(f"`python sweeps.py --env {env} --param {param} --values "
                          f"{' '.join(fmt_value(v) for v in sweep_values(data[env][0]))} --seeds 0-2`" for env in present)
@@ -242,7 +256,7 @@ def summary_table(report, summary, param):
         for value, (mean, low, n) in by_value.items():
             rows.append([env, value, f"{mean:.2f}", f"{low:.2f}", n])
     if rows:
-        report.add(f"The runs of the figure (commands in its caption), each value's mean over training seeds 0-2:")
+        report.add("The runs of the figure (commands in its caption), each value's mean over training seeds 0-2:")
     report.table(["env", param, "mean score", "worst seed", "seeds"], rows)
 
 
@@ -471,7 +485,7 @@ def value_reading(facts):
         "initialisation, so GAE runs on untrained values and the advantages are little more than normalised "
         "discounted returns: " + ("; ".join(untrained) if untrained else "not measured yet") + ". "
         "The fraction of the return targets' variance the committed models' critics explain "
-        f"(`learned_policy/<env>/metrics.csv`): {ev}. " + VALUE_READING
+        f"(`learned_policy/<env>/metrics.csv`): {ev}.\n\n" + VALUE_READING
     )
 
 
@@ -574,9 +588,9 @@ def section_sensitivity(report, record):
         f"{order[0]} ({100 * spans[order[0]]:.0f}% of abs(target)) and least on {order[-1]} "
         f"({100 * spans[order[-1]]:.0f}%); settings with a training seed below the target: "
         + "; ".join(f"{env}: {', '.join(below[env]) or 'none'}" for env in summary) + ". "
-        + given_sentence(record.get("CartPole-v0", []), "CartPole-v0") + " " + SENSITIVITY_READING + " "
-        "The largest gain among the recorded Reacher configurations came from the horizon: "
-        + gamma_sentence(record.get("Reacher-v4", [])))
+        + given_sentence(record.get("CartPole-v0", []), "CartPole-v0") + " The largest gain among the recorded "
+        "Reacher configurations came from the horizon: " + gamma_sentence(record.get("Reacher-v4", [])))
+    report.add(SENSITIVITY_READING)
 
 
 def section_action_spaces(report, facts):
@@ -632,7 +646,8 @@ def sweep_section(report, title, param, data, interpretation):
     summary_table(report, data, param)
     if data:
         report.add("Measured: " + "; ".join(sweep_sentence(env, by_value, param) for env, by_value in data.items())
-                   + ". " + interpretation)
+                   + ".")
+        report.add(interpretation)
 
 
 def sweep_figure_data(param):
@@ -727,12 +742,16 @@ def build_markdown():
 
 def _sized_table(match):
     """Give each column of an HTML table a width in proportion to its longest cell (fpdf2 would
-    split the page evenly, squeezing long config descriptions into a sliver)."""
+    split the page evenly, squeezing long config descriptions into a sliver). A header may wrap,
+    so it counts only with its longest word."""
     table = match.group(0)
     rows = re.findall(r"<tr>(.*?)</tr>", table, flags=re.S)
-    cells = [re.findall(r"<t[hd][^>]*>(.*?)</t[hd]>", row, flags=re.S) for row in rows]
+    cells = [[re.sub("<[^>]+>", "", cell) for cell in re.findall(r"<t[hd][^>]*>(.*?)</t[hd]>", row, flags=re.S)]
+             for row in rows]
     columns = max(len(row) for row in cells)
-    longest = [max(min(len(re.sub("<[^>]+>", "", row[c])), 150) for row in cells if c < len(row)) + 7
+    header, body = cells[0], cells[1:]
+    longest = [max([max(len(word) for word in header[c].split() or [""])]
+                   + [min(len(row[c]), 150) for row in body if c < len(row)]) + 7
                for c in range(columns)]
     widths = iter(round(100 * n / sum(longest)) for n in longest)
     return re.sub(r"<th>", lambda _: f'<th width="{next(widths)}%">', table, count=columns)
