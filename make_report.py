@@ -345,6 +345,22 @@ def gamma_sentence(rows):
         "horizon lowers the variance of the returns the critic must fit."
 
 
+def final_block_repeats():
+    """(equal, compared): the sweeps' runs of the final block against the benchmark's run of the same seed."""
+    from sweeps import value_label
+    equal = compared = 0
+    for env in ENVS:
+        final, bench = ppo.load_hyperparameters(env), load(f"answers/bench/{env}.csv") or []
+        by_seed = {int(r["seed"]): r["score"] for r in bench}
+        for param in SWEEPS:
+            rows, _ = sweep_rows(env, param)
+            for r in rows or []:
+                if r["value"] == value_label(final[param]) and int(r["seed"]) in by_seed:
+                    compared += 1
+                    equal += r["score"] == by_seed[int(r["seed"])]
+    return equal, compared
+
+
 def one_factor_summary():
     """{env: [(setting, mean score, seeds below the target, seeds)]} over every one-factor change measured:
     the entropy and value sweeps and the ablations. vf_coef = 0 is left out: it does not tune the critic, it
@@ -509,11 +525,12 @@ VALUE_READING = (
 )
 
 ENTROPY_READING = (
-    "Reading: exploration mattered most on LunarLander, and there as a cost, not a need. Its 4 actions start "
+    "Reading: no env needed an entropy bonus to reach its target (ent_coef = 0 reaches it on all three), and "
+    "exploration mattered most on LunarLander, there as a cost, not a need. Its 4 actions start "
     "uniform and 16 envs run in parallel, so the policy's own randomness already finds the landing pad; "
     "a strong bonus keeps the policy from committing to the precise sequence of engine firings a soft landing "
-    "takes, and every crash costs 100. CartPole is indifferent: its trained policy stays close to random "
-    "anyway (the entropy above), because balancing tolerates a wrong push now and then. Reacher is "
+    "takes, and every crash costs 100. CartPole is indifferent: its trained policy stays far from "
+    "deterministic anyway (the entropy above), because balancing tolerates a wrong push now and then. Reacher is "
     "indifferent too, for another reason: for a Gaussian, the bonus adds a constant ent_coef per action "
     "dimension to the gradient of the log-std whatever the current std, while the policy-gradient term "
     "(with advantages normalised to unit scale per minibatch) and a reward that charges for every wasted "
@@ -604,7 +621,9 @@ def section_action_spaces(report, facts):
                "choices. Each row below removes one of them (LunarLander's observation normalisation is shown "
                "for comparison), on training seeds 0-2, made by `python sweeps.py --env <env> --param <name> "
                "--values <value> --seeds 0-2` with the row's name=value; the final block's row is the same seeds' "
-               "runs in the seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9`):")
+               "runs in the seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9`). A run is fixed by its "
+               "configuration and seed: of the sweeps' runs that repeat a final block, %d of %d score exactly "
+               "what the benchmark's run of the same seed scored." % final_block_repeats())
     rows = ablation_rows(report)
     report.table(["env", "change from the final block", "mean score", "worst seed", "seeds",
                   "median env steps to target (seeds reaching it)"], rows)
