@@ -652,7 +652,8 @@ def section_sample_efficiency(report, facts):
     if medians:
         order = sorted(medians, key=lambda e: medians[e][0])
         report.add("Measured (`python bench_ppo.py --env <env> --seeds 0-9`, rolling mean of the last 100 training "
-                   "episodes; the last column from `learned_policy/<env>/metrics.csv`): ordered by env steps, " +
+                   "episodes; the last column from `learned_policy/<env>/metrics.csv`, written by `python ppo.py --env "
+                   "<env>` with the block's seed 42): ordered by env steps, " +
                    ", ".join(f"{env} {medians[env][0]:,.0f} (reached by {medians[env][1]}/{medians[env][2]} seeds)"
                              for env in order) + ". " + sample_reading(facts))
 
@@ -701,8 +702,9 @@ def tuning_spread(report, record):
     ax.axhline(1, color="gray", linestyle="--")
     ax.axhline(-1, color="gray", linestyle=":")
     ax.grid(alpha=0.3)
-    report.figure(fig, "fig_tuning_spread.png", "Spread of evaluation scores across the configurations tried "
-                  "(tuning_record in hyperparameters.yaml, written by tune.py and sweeps.py). Dashed: the "
+    report.figure(fig, "fig_tuning_spread.png", "Spread of evaluation scores across the configurations tried: "
+                  "every scored trial of tuning_record in hyperparameters.yaml, run by the commands and on the "
+                  "seeds given with the tables of 2.6 (figure and table below). Dashed: the "
                   "CartPole/LunarLander target (+1); dotted: the Reacher target (-1).", width=0.75)
     report.table(["env", "configs scored", "worst", "median", "best", "reaching the target"],
                  [[env, n, f"{lo:.2f}", f"{med:.2f}", f"{hi:.2f}", f"{ok}/{n}"]
