@@ -100,13 +100,14 @@ def section_npg(report):
                   "Left: `python train_npg.py` (seed 1234). Right: `python train_npg.py --seeds 0-19`.")
     first_default = next((t for t, r in enumerate(rewards) if r > NPG_TARGET), None)
     reached = [f for f in firsts if f is not None]
+    median_first = np.median([f if f is not None else len(t) for f in firsts])
     report.add(
         f"With the default seed the mean reward first exceeds {NPG_TARGET} at iteration {first_default} "
         f"and ends at {rewards[-1]:.1f}. Over the {len(matrix)} seeds, {len(reached)} exceed {NPG_TARGET}; "
-        f"the first iteration above it has median {np.median([f if f is not None else len(t) for f in firsts]):g} "
+        f"the first iteration above it has median {median_first:g} "
         f"(range {min(reached)}-{max(reached)}), and the final rewards range from {matrix[:, -1].min():.1f} "
         f"to {matrix[:, -1].max():.1f} (mean {matrix[:, -1].mean():.1f}). The handout's hint, above 190 in "
-        "about 15 steps, holds.")
+        f"about 15 steps, {'holds' if median_first <= 15 else 'does not hold'} for the median seed.")
 
 
 # --- Section 2.6 -----------------------------------------------------------------------------
