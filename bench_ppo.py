@@ -6,7 +6,9 @@
 Seeds run one after another (never two trainings at once: their timings would be meaningless).
 Per seed it prints training wall time, env steps/s, the env steps and seconds until the
 training's rolling 100-episode mean first reached the handout's target, and the evaluation mean
-+- std over 100 fresh episodes; then the medians. --csv writes the rows for the report.
++- std over 100 fresh episodes; then the medians. --csv writes the rows for the report, and
+--record adds the runs to tune.py's study as one trial (source "benchmark (bench_ppo.py)"), so the
+tuning record in hyperparameters.yaml lists them with the other configurations tried.
 """
 import argparse
 import statistics
@@ -21,7 +23,7 @@ def fmt(value, spec):
     return format("-", spec.rstrip("dfe").split(".")[0]) if value is None else format(value, spec)
 
 
-def bench_seeds(env_id, config, seeds, csv_path):
+def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.DEFAULT_CONFIG):
     print(f"{env_id}: {len(seeds)} seeds, target {ppo.TARGETS[env_id]:g}, config {config}")
     print(f"{'seed':>4} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
     runs = []
@@ -40,6 +42,12 @@ def bench_seeds(env_id, config, seeds, csv_path):
     if csv_path:
         write_csv(csv_path, [{k: v for k, v in r.items() if k != "history"} for r in runs])
         print(f"rows written to {csv_path}")
+    if storage:
+        import tune  # Optuna only when recording
+        storage = tune.DEFAULT_STORAGE if storage is True else storage
+        tune.record_runs(env_id, storage, config, [{k: v for k, v in r.items() if k != "history"} for r in runs],
+                         "benchmark (bench_ppo.py)")
+        print(f"recorded as one trial; tuning record now holds {tune.write_record(storage, config_path)} trials")
 
 
 def bench_throughput(env_id, config, iterations, repeats):
@@ -76,6 +84,8 @@ def main(argv=None):
                         help="measure training steps/s against the env-only rate instead")
     parser.add_argument("--iterations", type=positive_int, default=8, help="iterations per throughput run")
     parser.add_argument("--repeats", type=positive_int, default=3, help="throughput repeats (median)")
+    parser.add_argument("--record", nargs="?", const=True, metavar="STORAGE",
+                        help="add the seeds' runs to the Optuna study as one trial (default storage: tune.db)")
     args = parser.parse_args(argv)
     try:
         config = ppo.load_hyperparameters(args.env, args.config)
@@ -86,7 +96,7 @@ def main(argv=None):
     if args.throughput:
         bench_throughput(args.env, config, args.iterations, args.repeats)
     else:
-        bench_seeds(args.env, config, seeds, args.csv)
+        bench_seeds(args.env, config, seeds, args.csv, args.record, args.config)
     return 0
 
 

@@ -1,10 +1,14 @@
 """Regenerate every committed artefact: trained agents, their logs, plots and GIFs.
 
-    python reproduce.py              # everything, in order (about 6 minutes on 2 cores)
-    python reproduce.py --only ppo   # one part: npg, ppo, report
+    python reproduce.py                  # npg, ppo, report, in order (about 6 minutes on 2 cores)
+    python reproduce.py --only ppo       # one part: npg, ppo, report, bench, sweeps
+    python reproduce.py --only bench     # the 10-seed benchmarks of answers/bench/ (about 45 minutes)
+    python reproduce.py --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
 
-Each step is one of the project's own commands, printed before it runs, so any single artefact
-can be remade by hand with the line shown.
+The report is built from the committed benchmark and sweep logs, so the default run leaves those
+two long parts out. A sweep skips the runs its CSV already holds: delete answers/sweeps/ first to
+run them all again. Each step is one of the project's own commands, printed before it runs, so any
+single artefact can be remade by hand with the line shown.
 """
 import argparse
 import subprocess
@@ -23,15 +27,28 @@ STEPS = {
         f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif",
     )],
     "report": ["make_report.py"],
+    "bench": [f"bench_ppo.py --env {env} --seeds 0-9 --csv answers/bench/{env}.csv" for env in PPO_ENVS],
+    "sweeps": [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2"
+               for env in PPO_ENVS for param, values in (("ent_coef", "0 0.001 0.01 0.05"),
+                                                         ("vf_coef", "0 0.25 0.5 1.0"))]
+    + [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2" for env, param, values in (
+        ("LunarLander-v2", "obs_norm", "false"),
+        ("Reacher-v4", "obs_norm", "false"),
+        ("Reacher-v4", "reward_scale", "false"),
+        ("Reacher-v4", "init_log_std", "0.0"),
+    )],
 }
+DEFAULT_PARTS = ["npg", "ppo", "report"]
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    summary, details = __doc__.split("\n\n", 1)
+    parser = argparse.ArgumentParser(description=summary, epilog=details,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--only", choices=list(STEPS), action="append",
-                        help="run only this part (repeatable); default: all, in order")
+                        help=f"run only this part (repeatable); default: {', '.join(DEFAULT_PARTS)}, in order")
     args = parser.parse_args(argv)
-    parts = args.only or list(STEPS)
+    parts = args.only or DEFAULT_PARTS
     commands = [command for part in parts for command in STEPS[part]]
     start = time.perf_counter()
     for number, command in enumerate(commands, 1):
