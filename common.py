@@ -59,16 +59,22 @@ def write_csv(path, rows):
 
 
 def _cell(text):
+    """One CSV cell back as what `write_csv` wrote: None, bool, int, float, or the text itself."""
     if text == "":
         return None
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    if text in ("True", "False"):
+        return text == "True"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
 
 
 def read_csv(path):
-    """Read a CSV written by `write_csv`: numbers come back as floats, empty cells as None."""
+    """Read a CSV written by `write_csv`: cells come back with the type they were written with
+    (integers, floats, booleans; an empty cell is None)."""
     with open(path, newline="") as f:
         return [{k: _cell(v) for k, v in row.items()} for row in csv.DictReader(f)]
 

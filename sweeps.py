@@ -59,12 +59,7 @@ def run_sweep(env_id, param, values, seeds, storage, folder=SWEEP_DIR, config_pa
 
 def read_rows(path):
     """Rows of an earlier, interrupted sweep, or none."""
-    rows = read_csv(path) if os.path.exists(path) else []
-    for row in rows:
-        row["seed"] = int(row["seed"])
-        if "passed" in row:
-            row["passed"] = row["passed"] == "True"
-    return rows
+    return read_csv(path) if os.path.exists(path) else []
 
 
 def main(argv=None):
