@@ -14,12 +14,15 @@ import ppo
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
 
 
+def first_reaching(history, target):
+    """The metrics of the first iteration whose rolling 100-episode mean reached target, or None."""
+    return next((metrics for metrics in history if metrics["mean_return"] >= target), None)
+
+
 def first_crossing(history, target):
     """(env steps, seconds) when the rolling 100-episode mean first reached target, or (None, None)."""
-    for metrics in history:
-        if metrics["mean_return"] >= target:
-            return metrics["env_steps"], metrics["wall_s"]
-    return None, None
+    metrics = first_reaching(history, target)
+    return (None, None) if metrics is None else (metrics["env_steps"], metrics["wall_s"])
 
 
 def run_seed(env_id, config, seed, num_ep=100, callback=None):

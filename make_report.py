@@ -23,10 +23,11 @@ import yaml
 
 import ppo
 from common import atomic_path, plt, read_csv, save_figure
+from experiments import first_reaching, summarize
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANSWERS = os.path.join(HERE, "answers")
-ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
+ENVS = list(ppo.TARGETS)
 SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.0, 0.25, 0.5, 1.0]}
 ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
 NPG_TARGET = 190
@@ -78,7 +79,7 @@ def section_npg(report):
     rewards = [r["mean_reward"] for r in curve]
     by_seed = {}
     for row in seeds:
-        by_seed.setdefault(int(row["seed"]), []).append(row["mean_reward"])
+        by_seed.setdefault(row["seed"], []).append(row["mean_reward"])
     matrix = np.array([by_seed[s] for s in sorted(by_seed)])
     firsts = [next((t for t, r in enumerate(run) if r > NPG_TARGET), None) for run in matrix]
 
@@ -132,16 +133,15 @@ def section_ppo_env(report, env_id, blocks, record):
         report.missing(f"the {env_id} seed benchmark",
                        f"python bench_ppo.py --env {env_id} --seeds 0-9 --csv answers/bench/{env_id}.csv")
     else:
-        scores = np.array([r["score"] for r in bench])
         report.add(f"Score of the final configuration for each training seed: mean +- std of the total reward over "
                    f"100 fresh evaluation episodes (`python bench_ppo.py --env {env_id} --seeds 0-9 --csv "
                    f"answers/bench/{env_id}.csv`, sequential runs on the 2-core machine):")
         report.table(["training seed", "score (100 episodes)", "training s", "env steps to rolling mean >= target"],
-                     [[int(r["seed"]), f"{r['score']:.2f} +- {r['score_std']:.2f}", f"{r['train_s']:.1f}",
+                     [[r["seed"], f"{r['score']:.2f} +- {r['score_std']:.2f}", f"{r['train_s']:.1f}",
                        "never" if r["steps_to_target"] is None else f"{r['steps_to_target']:.0f}"] for r in bench])
-        report.add(f"{int((scores >= target).sum())} of {len(scores)} seeds reach {target:g}; mean score "
-                   f"{scores.mean():.2f}, min {scores.min():.2f}; median training time "
-                   f"{np.median([r['train_s'] for r in bench]):.1f} s.")
+        s = summarize(bench)
+        report.add(f"{s['passed']} of {s['seeds']} seeds reach {target:g}; mean score {s['score_mean']:.2f}, "
+                   f"min {s['score_min']:.2f}; median training time {s['train_s_median']:.1f} s.")
 
     metrics = load(f"learned_policy/{env_id}/metrics.csv")
     if metrics is None:
@@ -202,6 +202,18 @@ def sweep_rows(env_id, param):
     return load(f"answers/sweeps/{env_id}__{param}.csv"), load(f"answers/sweeps/{env_id}__{param}__curves.csv")
 
 
+def sweep_scores(env_id, param):
+    """{value: [score of each training seed]} of a sweep, values in `sweep_values` order; {} if not run."""
+    rows, _ = sweep_rows(env_id, param)
+    return {value: [r["score"] for r in rows if r["value"] == value] for value in sweep_values(rows or [])}
+
+
+def is_final_value(final, param, value):
+    """Whether a sweep's value (as its CSV spells it) is the final block's own."""
+    from sweeps import value_label  # sweeps imports Optuna: only when needed
+    return param in final and value == value_label(final[param])
+
+
 def sweep_figure(report, param, values, envs, name, title):
     """Per env: evaluation score per seed and value (top), mean learning curve per value (bottom)."""
     data = {env: sweep_rows(env, param) for env in envs}
@@ -215,12 +227,12 @@ def sweep_figure(report, param, values, envs, name, title):
         return
     fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
     for col, env in enumerate(present):
-        rows, curves = data[env]
-        labels = sweep_values(rows)
+        curves = data[env][1]
+        by_value = sweep_scores(env, param)
+        labels = list(by_value)
         ax = axes[0, col]
         means = []
-        for i, value in enumerate(labels):
-            scores = [r["score"] for r in rows if r["value"] == value]
+        for i, scores in enumerate(by_value.values()):
             ax.scatter([i] * len(scores), scores, color="C0", alpha=0.6)
             means.append(np.mean(scores))
         ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
@@ -244,7 +256,7 @@ def sweep_figure(report, param, values, envs, name, title):
         ax.legend(fontsize=8)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    seeds = sorted({int(r["seed"]) for env in present for r in data[env][0]})
+    seeds = sorted({r["seed"] for env in present for r in data[env][0]})
     commands = "; ".join(f"`python sweeps.py --env {env} --param {param} --values "
                          f"{' '.join(fmt_value(v) for v in sweep_values(data[env][0]))} --seeds 0-2`" for env in present)
     report.figure(fig, name, f"{title} Training seeds {seeds}; each point is one training seed's 100-episode "
@@ -278,11 +290,11 @@ def ablation_rows(report):
                 report.missing(f"the {param} ablation on {env}",
                                f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
                 continue
-            seeds |= {int(r["seed"]) for r in rows}
+            seeds |= {r["seed"] for r in rows}
             groups += [(f"{param}={value}", [r for r in rows if r["value"] == value]) for value in sweep_values(rows)]
         if not groups:
             continue
-        groups.insert(0, ("none (final block)", [r for r in bench if int(r["seed"]) in seeds]))
+        groups.insert(0, ("none (final block)", [r for r in bench if r["seed"] in seeds]))
         for label, runs in groups:
             scores = [r["score"] for r in runs]
             steps = [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None]
@@ -348,17 +360,16 @@ def gamma_sentence(rows):
 
 def final_block_repeats():
     """(equal, compared): the sweeps' runs of the final block against the benchmark's run of the same seed."""
-    from sweeps import value_label
     equal = compared = 0
     for env in ENVS:
         final, bench = ppo.load_hyperparameters(env), load(f"answers/bench/{env}.csv") or []
-        by_seed = {int(r["seed"]): r["score"] for r in bench}
+        by_seed = {r["seed"]: r["score"] for r in bench}
         for param in SWEEPS:
             rows, _ = sweep_rows(env, param)
             for r in rows or []:
-                if r["value"] == value_label(final[param]) and int(r["seed"]) in by_seed:
+                if is_final_value(final, param, r["value"]) and r["seed"] in by_seed:
                     compared += 1
-                    equal += r["score"] == by_seed[int(r["seed"])]
+                    equal += r["score"] == by_seed[r["seed"]]
     return equal, compared
 
 
@@ -366,18 +377,14 @@ def one_factor_summary():
     """{env: [(setting, mean score, seeds below the target, seeds)]} over every one-factor change measured:
     the entropy and value sweeps and the ablations. vf_coef = 0 is left out: it does not tune the critic, it
     removes it, and the value-function section treats it on its own."""
-    from sweeps import value_label
     out = {}
     for env in ENVS:
         final = ppo.load_hyperparameters(env)
         for param in list(SWEEPS) + ABLATIONS.get(env, []):
-            rows, _ = sweep_rows(env, param)
-            for value in sweep_values(rows or []):
-                scores = [r["score"] for r in rows if r["value"] == value]
+            for value, scores in sweep_scores(env, param).items():
                 if param == "vf_coef" and value == 0.0:
                     continue
-                is_final = param in final and value == value_label(final[param])
-                setting = "final block" if is_final else f"{param}={fmt_value(value)}"
+                setting = "final block" if is_final_value(final, param, value) else f"{param}={fmt_value(value)}"
                 if setting not in [s[0] for s in out.get(env, [])]:  # each sweep repeats the final block
                     below = sum(x < ppo.TARGETS[env] for x in scores)
                     out.setdefault(env, []).append((setting, float(np.mean(scores)), below, len(scores)))
@@ -413,7 +420,9 @@ def policy_facts():
         metrics = load(f"learned_policy/{env}/metrics.csv")
         if metrics is None:
             continue
-        space = gym.make(env).action_space
+        probe = gym.make(env)
+        space = probe.action_space
+        probe.close()
         last = metrics[-10:]
         fact = {"entropy_start": metrics[0]["entropy"], "entropy_end": float(np.mean([m["entropy"] for m in last])),
                 "ev_end": float(np.mean([m["explained_variance"] for m in last])),
@@ -444,9 +453,8 @@ def policy_sentence(facts):
 
 def episodes_to_target(env):
     """(iteration, env steps, episodes) when the committed model's rolling training mean first met the target."""
-    metrics = load(f"learned_policy/{env}/metrics.csv") or []
-    first = next((m for m in metrics if m["mean_return"] >= ppo.TARGETS[env]), None)
-    return None if first is None else (int(first["iteration"]), int(first["env_steps"]), int(first["episodes"]))
+    first = first_reaching(load(f"learned_policy/{env}/metrics.csv") or [], ppo.TARGETS[env])
+    return None if first is None else (first["iteration"], first["env_steps"], first["episodes"])
 
 
 SENSITIVITY_READING = (
@@ -492,8 +500,7 @@ def value_reading(facts):
                    "iterations" for env, f in facts.items())
     untrained = []
     for env in ENVS:
-        rows, _ = sweep_rows(env, "vf_coef")
-        scores = [r["score"] for r in rows or [] if r["value"] == 0.0]
+        scores = sweep_scores(env, "vf_coef").get(0.0)
         if scores:
             untrained.append(f"{env} {np.mean(scores):.2f} (worst seed {min(scores):.2f}, target "
                              f"{ppo.TARGETS[env]:g})")
@@ -510,17 +517,17 @@ VALUE_READING = (
     "So the critic matters on all three envs, and its coefficient above zero matters only on LunarLander. "
     "Explained variance is not the measure of a critic's use: CartPole's critic explains little of its "
     "targets' variance, yet training without it falls far short of the target. A likely reason: even a "
-    "critic that tracks "
-    "little more than the level of the return as the policy improves, and bootstraps the value at the "
-    "200-step time limit instead of treating it as a crash, changes the advantages a great deal. "
+    "critic that tracks little more than the level of the return as the policy improves, and bootstraps "
+    "the value at the 200-step time limit instead of treating it as a crash, changes the advantages a great deal. "
     "LunarLander needs the most from its critic: its returns run over up to 1000 steps at gamma 0.999 and "
     "swing by hundreds of points with the landing or crash at the end, so without a baseline the advantage "
     "of an early action is buried in that noise. Reacher's targets are the easiest to fit (dense reward, "
     "gamma 0.95, an effective horizon of about 20 steps), and its untrained-critic runs are the only ones "
-    "that still reach their target, though far below the final block. Why the coefficient's size matters so little: the actor and the critic are "
-    "separate networks, and Adam divides each parameter's step by a running estimate of its own gradient's "
-    "size, so a constant factor on the critic's loss cancels out (up to Adam's epsilon). It acts only through the gradient-norm "
-    "clip (max_grad_norm 0.5), which is applied to both networks' gradients together, so a larger critic "
+    "that still reach their target, though far below the final block. Why the coefficient's size matters "
+    "so little: the actor and the critic are separate networks, and Adam divides each parameter's step by a "
+    "running estimate of its own gradient's size, so a constant factor on the critic's loss cancels out (up "
+    "to Adam's epsilon). It acts only through the gradient-norm clip (max_grad_norm 0.5), which is applied "
+    "to both networks' gradients together, so a larger critic "
     "share of that norm shrinks the actor's step on that minibatch. That is the only channel by which 0.25, "
     "0.5 and 1.0 can differ, and LunarLander, with the largest value errors, is where they did."
 )
@@ -531,13 +538,13 @@ ENTROPY_READING = (
     "uniform and 16 envs run in parallel, so the policy's own randomness already finds the landing pad; "
     "a strong bonus keeps the policy from committing to the precise sequence of engine firings a soft landing "
     "takes, and every crash costs 100. CartPole is indifferent: its trained policy stays far from "
-    "deterministic anyway (the entropy above), because balancing tolerates a wrong push now and then. Reacher is "
-    "indifferent too, for another reason: for a Gaussian, the bonus adds a constant ent_coef per action "
+    "deterministic anyway (the entropy above), because balancing tolerates a wrong push now and then. "
+    "Reacher is indifferent too, for another reason: for a Gaussian, the bonus adds a constant ent_coef per action "
     "dimension to the gradient of the log-std whatever the current std, while the policy-gradient term "
     "(with advantages normalised to unit scale per minibatch) and a reward that charges for every wasted "
-    "movement pull the other way; from 0 to 0.05 the scores stayed within the seed-to-seed spread. Exploration in Reacher comes from "
-    "the Gaussian's initial std instead, which the init_log_std ablation above measures: starting at std 1 "
-    "instead of 0.37 reached the target later, at about the same final score."
+    "movement pull the other way; from 0 to 0.05 the scores stayed within the seed-to-seed spread. "
+    "Exploration in Reacher comes from the Gaussian's initial std instead, which the init_log_std ablation "
+    "above measures: starting at std 1 instead of 0.37 reached the target later, at about the same final score."
 )
 
 
@@ -551,10 +558,10 @@ def sample_reading(facts):
     return (
         "Counted in episodes instead (the committed models, one seed each), the order is " + counted + ". "
         "CartPole has the smallest problem on every axis: a 4-d state, two actions, a reward at every step "
-        "and a policy that can stay far from deterministic (above), so a few hundred episodes suffice. LunarLander needs the "
-        "most steps: its episodes run to 1000 steps, and the +-100 bonus for landing or crashing comes only at "
-        "the end, so with gamma 0.999 the credit for a landing has to travel back over hundreds of steps, and "
-        "the agent must first find out, by exploring, that touching down gently pays more than hovering. "
+        "and a policy that can stay far from deterministic (above), so a few hundred episodes suffice. "
+        "LunarLander needs the most steps: its episodes run to 1000 steps, and the +-100 bonus for landing "
+        "or crashing comes only at the end, so with gamma 0.999 the credit for a landing has to travel back "
+        "over hundreds of steps, and the agent must first find out, by exploring, that touching down gently pays more than hovering. "
         "Reacher's reward is dense and its episodes short (exactly 50 steps), which keeps its step count "
         f"moderate, but it needs {'the most' if by_episodes[-1:] == ['Reacher-v4'] else 'many'} episodes: "
         "the policy has to place a continuous 2-d action precisely in an 11-d state"
@@ -592,8 +599,8 @@ def section_sensitivity(report, record):
     report.add("In the tuning record, " + "; ".join(lines) + ". The record mixes a wide random search "
                "(CartPole, where trials are cheap) with hand-picked steps, so the one-factor changes below "
                "are the fairer comparison: each changes one value of the final block (the entropy and value "
-               "sweeps without vf_coef = 0, and the ablations of the continuous case), on training seeds 0-2 (answers/sweeps/; the "
-               "commands are given with the figures and the ablation table below).")
+               "sweeps without vf_coef = 0, and the ablations of the continuous case), on training seeds 0-2 "
+               "(answers/sweeps/; the commands are given with the figures and the ablation table below).")
     summary = one_factor_summary()
     if not summary:
         return
@@ -639,13 +646,14 @@ def section_sample_efficiency(report, facts):
         bench = load(f"answers/bench/{env}.csv")
         if bench is None:
             continue
+        s = summarize(bench)
         steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
         if steps:
-            medians[env] = (float(np.median(steps)), len(steps), len(bench))
+            medians[env] = (s["steps_to_target_median"], len(steps), s["seeds"])
         first = episodes_to_target(env)
         rows.append([env, f"{np.median(steps):,.0f}" if steps else "never", f"{min(steps):,.0f}-{max(steps):,.0f}"
                      if steps else "-", f"{np.median([r['env_steps'] for r in bench]):,.0f}",
-                     f"{np.median([r['train_s'] for r in bench]):.1f}",
+                     f"{s['train_s_median']:.1f}",
                      "never" if first is None else f"{first[1]:,} steps, {first[2]:,} episodes"])
     report.table(["env", "median env steps until the rolling 100-episode training mean reached the target",
                   "range over seeds", "env steps trained", "median training s",
@@ -675,11 +683,7 @@ def sweep_figure_data(param):
     """{env: {value: (mean score, worst seed, seeds)}} of a sweep, for the envs that have one."""
     out = {}
     for env in ENVS:
-        rows, _ = sweep_rows(env, param)
-        if rows is None:
-            continue
-        for value in sweep_values(rows):
-            scores = [r["score"] for r in rows if r["value"] == value]
+        for value, scores in sweep_scores(env, param).items():
             out.setdefault(env, {})[value] = (float(np.mean(scores)), float(np.min(scores)), len(scores))
     return out
 
@@ -722,12 +726,11 @@ def results_table():
         if bench is None:
             lines.append(f"| {env} | {ppo.TARGETS[env]:g} | not measured yet | | | |")
             continue
-        scores = np.array([r["score"] for r in bench])
-        steps = [r["steps_to_target"] for r in bench if r["steps_to_target"] is not None]
-        to_target = f"{np.median(steps):,.0f}" if steps else "never"
-        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | mean {scores.mean():.2f}, min {scores.min():.2f} | "
-                     f"{int((scores >= ppo.TARGETS[env]).sum())}/{len(scores)} | "
-                     f"{np.median([r['train_s'] for r in bench]):.0f} s | {to_target} |")
+        s = summarize(bench)
+        steps = s["steps_to_target_median"]
+        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | mean {s['score_mean']:.2f}, min {s['score_min']:.2f} | "
+                     f"{s['passed']}/{s['seeds']} | {s['train_s_median']:.0f} s | "
+                     f"{'never' if steps is None else f'{steps:,.0f}'} |")
     lines.append("")
     lines.append("Measured with `python bench_ppo.py --env <env> --seeds 0-9` on 2 CPU cores, one training at "
                  "a time; the table is written by `python make_report.py`.")
