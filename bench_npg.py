@@ -15,6 +15,7 @@ if __name__ == "__main__":
     # The same BLAS setting as `python train_npg.py`, for both variants (see there why).
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import cpu_pin  # noqa: F401,E402  (first: pins the CPU code paths before numpy and torch load)
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402

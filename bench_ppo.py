@@ -10,13 +10,14 @@ training's rolling 100-episode mean first reached the handout's target, and the 
 --record adds the runs to tune.py's study as one trial (source "benchmark (bench_ppo.py)"), so the
 tuning record in hyperparameters.yaml lists them with the other configurations tried.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import statistics
 import sys
 
 import ppo
 from common import fail, parse_seeds, positive_int, write_csv
-from experiments import raw_env_rate, run_seed, summarize
+from experiments import VALIDATION_SEEDS, raw_env_rate, run_seed, summarize
 
 
 def fmt(value, spec):
@@ -78,7 +79,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(ppo.TARGETS))
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml")
-    parser.add_argument("--seeds", default="0-9", help="training seeds, e.g. 0-9 or 1,3,5")
+    parser.add_argument("--seeds", default=VALIDATION_SEEDS,
+                        help=f"training seeds, e.g. 0-9 or 1,3,5 (default: the validation seeds {VALIDATION_SEEDS}, "
+                             "which no tuning used)")
     parser.add_argument("--csv", help="write the per-seed rows to this CSV file")
     parser.add_argument("--throughput", action="store_true",
                         help="measure training steps/s against the env-only rate instead")

@@ -4,6 +4,7 @@ Every file a script produces goes through `atomic_path`, so an interrupted run n
 a half-written model, log or figure behind: the data goes to a temporary file beside the
 target, and the target is replaced in one rename.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import contextlib
 import csv

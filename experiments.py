@@ -4,14 +4,28 @@ sweeps share.
 A run trains `ppo.train(env_id, **config, seed=seed)` without saving anything, then scores the
 policy with `ppo.val`-style episodes on a plain env, seeded apart from training.
 """
+import cpu_pin  # first: pins the CPU code paths before numpy and torch load
+import hashlib
+import os
+import subprocess
+import sys
 import time
 
 import gymnasium as gym
 import numpy as np
 
 import ppo
+import train_npg
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Training seeds. The blocks were chosen on TUNING_SEEDS (and tune.py and the sweeps use them);
+# VALIDATION_SEEDS were fixed before any run on them and are used only to measure a final block.
+TUNING_SEEDS = "0-9"
+VALIDATION_SEEDS = "1000-1019"
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
+# Columns of the training log that measure the machine, not the run: left out of fingerprints.
+TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")
 
 
 def first_reaching(history, target):
@@ -31,11 +45,12 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
     policy = ppo.train(env_id=env_id, **{**config, "seed": seed}, save_dir=None, progress=False,
                        callback=callback)
     train_s = time.perf_counter() - start
-    np.random.seed(seed + EVAL_SEED_OFFSET)
-    env = gym.make(env_id)
-    totals = ppo.episode_returns(policy, env, num_ep)
-    env.close()
-    steps = policy.history[-1]["env_steps"]
+    envs = [gym.make(env_id) for _ in range(num_ep)]
+    totals, _, _ = ppo.run_episodes(policy, envs, ppo.evaluation_seeds(seed + EVAL_SEED_OFFSET, num_ep))
+    for env in envs:
+        env.close()
+    last = policy.history[-1]
+    steps = last["env_steps"]
     target = ppo.TARGETS.get(env_id, float("inf"))
     steps_to_target, seconds_to_target = first_crossing(policy.history, target)
     return {
@@ -47,6 +62,9 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
         "steps_per_s": steps / train_s,
         "steps_to_target": steps_to_target,
         "seconds_to_target": seconds_to_target,
+        "eval_steps": last.get("eval_steps", 0),
+        "selected_iteration": ppo.selected_iteration(policy.history),
+        "iterations": last["iteration"],
         "passed": bool(totals.mean() >= target),
         "history": policy.history,
     }
@@ -82,3 +100,50 @@ def raw_env_rate(env_id, num_envs, steps=2000, seed=0):
     seconds = time.perf_counter() - start
     envs.close()
     return steps * num_envs / seconds
+
+
+def ppo_fingerprint(env_id="CartPole-v0", iterations=4, seed=0):
+    """A short hash of the weights and the log (timing columns aside) of a short training with
+    env_id's block: equal fingerprints mean bit-identical runs."""
+    config = {**ppo.load_hyperparameters(env_id), "epochs": iterations, "seed": seed}
+    policy = ppo.train(env_id=env_id, **config, save_dir=None, progress=False)
+    digest = hashlib.sha256()
+    for name, tensor in policy.state_dict().items():
+        digest.update(name.encode() + tensor.numpy().tobytes())
+    for metrics in policy.history:
+        digest.update(repr({k: v for k, v in metrics.items() if k not in TIMING_COLUMNS}).encode())
+    return digest.hexdigest()[:16]
+
+
+def npg_fingerprint(N=20, T=3, delta=0.01, seed=0):
+    """A short hash of theta and the rewards of a short NPG training (see `ppo_fingerprint`)."""
+    np.random.seed(seed)
+    theta, episode_rewards = train_npg.train(N, T, delta)
+    return hashlib.sha256(theta.tobytes() + repr(episode_rewards).encode()).hexdigest()[:16]
+
+
+# Outside settings of the pinned variables, each standing in for a CPU whose libraries would
+# dispatch other kernels: a plain AVX2 machine, an AVX-512 one, and an old SSE-only code path.
+STAND_IN_CPUS = {
+    "as the machine is": {},
+    "AVX2 machine": {"ATEN_CPU_CAPABILITY": "avx2", "MKL_CBWR": "AVX2", "OPENBLAS_CORETYPE": "Haswell",
+                     "NPY_DISABLE_CPU_FEATURES": cpu_pin.NUMPY_AVX512},
+    "AVX-512 machine": {"ATEN_CPU_CAPABILITY": "avx512", "MKL_CBWR": "AVX512", "OPENBLAS_CORETYPE": "SkylakeX"},
+    "generic code paths": {"ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "SSE4_2", "OPENBLAS_CORETYPE": "Nehalem",
+                           "NPY_DISABLE_CPU_FEATURES": "AVX2 FMA3 F16C AVX " + cpu_pin.NUMPY_AVX512},
+}
+
+
+def fingerprints_in_subprocess(settings, cpu_pin_setting=None, ppo_iterations=4, npg_iterations=3):
+    """(PPO fingerprint, NPG fingerprint) of short trainings in a fresh interpreter whose
+    environment holds `settings` in place of any outside value of the pinned variables."""
+    env = {k: v for k, v in os.environ.items() if k not in cpu_pin.PINS and k != "CPU_PIN"}
+    env.update(settings)
+    if cpu_pin_setting is not None:
+        env["CPU_PIN"] = cpu_pin_setting
+    code = (f"import experiments as e; print(e.ppo_fingerprint(iterations={ppo_iterations}), "
+            f"e.npg_fingerprint(T={npg_iterations}))")
+    result = subprocess.run([sys.executable, "-c", code], env=env, cwd=HERE, capture_output=True,
+                            text=True, check=True)
+    ppo_hash, npg_hash = result.stdout.split()
+    return ppo_hash, npg_hash

@@ -11,6 +11,7 @@ Reads only files that committed commands wrote (each figure and table names its 
 Rerunning it on the same logs rewrites the same files. Missing logs are named in the report
 with the command that makes them.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import datetime
 import os

@@ -22,6 +22,7 @@ with `torch.save` and loaded elsewhere works on a plain `gym.make(env_id)`:
     saved in) sampled actions are clipped to the action bounds, because a plain env does not
     clip them. In training mode the raw sample is returned, as PPO needs.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import numpy as np
 import torch
 import torch.nn as nn

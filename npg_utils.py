@@ -13,6 +13,7 @@ Shapes: d = number of features, A = number of actions, S = state dimension, N = 
 NumPy only: the features are drawn here exactly as scikit-learn's
 `RBFSampler(gamma=1, n_components=100, random_state=12345)` draws them, without importing it.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import functools
 
 import numpy as np

@@ -9,8 +9,10 @@ Train with an env's block of hyperparameters.yaml, evaluate a saved model, or re
 The training loop reads top to bottom: collect num_steps x num_envs transitions -> bootstrap
 the last state -> GAE -> flatten -> update_epochs passes over shuffled minibatches.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import collections
+import copy
 import inspect
 import os
 import random
@@ -31,6 +33,7 @@ from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
+EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
 
 
 def compute_gae_returns(rewards, values, dones, gamma, gae_lambda):
@@ -113,8 +116,9 @@ def check_env_id(env_id):
 
 def make_policy(env, hidden_sizes=(64, 64), obs_norm=False, init_log_std=0.0):
     """The actor-critic that fits the (single) observation and action spaces of `env`."""
-    obs_space = getattr(env, "single_observation_space", env.observation_space)
-    act_space = getattr(env, "single_action_space", env.action_space)
+    vector = isinstance(env, gym.vector.VectorEnv)
+    obs_space = env.single_observation_space if vector else env.observation_space
+    act_space = env.single_action_space if vector else env.action_space
     state_dim = obs_space.shape[0]
     if isinstance(act_space, gym.spaces.Discrete):
         return ActorCritic(state_dim, int(act_space.n), hidden_sizes, obs_norm)
@@ -151,6 +155,9 @@ def train(
     reward_scale=False,
     init_log_std=0.0,
     target_kl=None,
+    eval_every=0,
+    eval_episodes=100,
+    stop_score=None,
     num_threads=1,
     save_dir="learned_policy",
     progress=True,
@@ -160,6 +167,15 @@ def train(
 
     `epochs` is the number of training iterations; each collects num_steps x num_envs
     transitions and makes update_epochs passes over them in minibatches of minibatch_size.
+    Without evaluation (eval_every=0, the handout's loop) the last policy is returned. With it,
+    the returned policy is the best one an evaluation scored, and training stops early once one
+    reaches stop_score, so a returned policy has passed on episodes nobody trained on:
+      eval_every     iterations between evaluations, which start once the rolling mean of the
+                     training episodes reaches the handout's target; the last iteration is
+                     always evaluated (0: never evaluate)
+      eval_episodes  episodes per evaluation, each freshly seeded from `seed` and run to its
+                     end with the stochastic policy, as `val` runs them
+      stop_score     stop at the first evaluation whose mean reaches it (None: run all epochs)
     Beyond the handout's arguments:
       hidden_sizes   widths of the actor's and the critic's hidden layers
       anneal_lr      decay the learning rate linearly to 0 over the iterations
@@ -173,16 +189,26 @@ def train(
       save_dir       where learned_policy/<env_id>/ goes (None: save nothing)
       callback       called with each iteration's metrics dict (tune.py prunes with it)
     With save_dir set, writes <save_dir>/<env_id>/model.pt, metrics.csv, learning_curve.png.
+
+    The returned policy carries `history`, one dict per iteration: iteration, env_steps
+    (training steps so far), episodes, mean_return (last 100 training episodes), eval_score
+    (mean over eval_episodes, NaN where not evaluated), eval_steps (evaluation steps so far),
+    steps_per_s, collect_s, update_s, eval_s, wall_s (everything so far), lr, the loss terms,
+    approx_kl, clip_fraction and explained_variance. `selected_iteration(history)` says which
+    iteration's policy was returned.
     """
     check_env_id(env_id)
     batch_size = num_steps * num_envs
-    if min(epochs, num_envs, num_steps, minibatch_size, update_epochs) < 1:
-        raise ValueError("epochs, num_envs, num_steps, minibatch_size and update_epochs must be >= 1")
+    sizes = dict(epochs=epochs, num_envs=num_envs, num_steps=num_steps,
+                 minibatch_size=minibatch_size, update_epochs=update_epochs, eval_episodes=eval_episodes)
+    for name, size in sizes.items():
+        if size < 1:
+            raise ValueError(f"{name} must be >= 1, got {size}")
+    if eval_every < 0:
+        raise ValueError(f"eval_every must be >= 0 (0: never evaluate), got {eval_every}")
     if minibatch_size > batch_size:
         raise ValueError(f"minibatch_size {minibatch_size} exceeds num_steps x num_envs = {batch_size}")
-    random.seed(seed)
-    np.random.seed(seed)
-    torch.manual_seed(seed)
+    seed_everything(seed)
     torch.set_num_threads(num_threads)
 
     envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
@@ -200,6 +226,8 @@ def train(
     values = torch.zeros((num_steps + 1, num_envs))
 
     next_obs, _ = envs.reset(seed=seed)
+    evaluator = Evaluator(env_id, eval_episodes, seed) if eval_every else None
+    best_score, best_state = -np.inf, None
     episode_return = np.zeros(num_envs)
     discounted_return = np.zeros(num_envs)  # what reward_scale divides by the std of
     recent_returns = collections.deque(maxlen=100)
@@ -278,16 +306,28 @@ def train(
                 break
         # Statistics change between iterations only, so stored log-probs match the update's.
         policy.update_obs_norm(b_states)
+        update_end = time.perf_counter()
 
+        # 4. Evaluate on fresh episodes: keep the best policy, stop once one reaches stop_score.
+        mean_return = float(np.mean(recent_returns)) if recent_returns else float("nan")
+        eval_score = float("nan")
+        if evaluator is not None and (iteration == epochs or (
+                iteration % eval_every == 0 and mean_return >= TARGETS.get(env_id, -np.inf))):
+            eval_score = float(evaluator(policy).mean())
+            if eval_score > best_score:
+                best_score, best_state = eval_score, copy.deepcopy(policy.state_dict())
         now = time.perf_counter()
         metrics = {
             "iteration": iteration,
             "env_steps": env_steps,
             "episodes": episodes_done,
-            "mean_return": float(np.mean(recent_returns)) if recent_returns else float("nan"),
-            "steps_per_s": batch_size / (now - iteration_start),
+            "mean_return": mean_return,
+            "eval_score": eval_score,
+            "eval_steps": evaluator.steps if evaluator is not None else 0,
+            "steps_per_s": batch_size / (update_end - iteration_start),
             "collect_s": collect_end - iteration_start,
-            "update_s": now - collect_end,
+            "update_s": update_end - collect_end,
+            "eval_s": now - update_end,
             "wall_s": now - start,
             "lr": optimizer.param_groups[0]["lr"],
             **{name: float(np.mean(vals)) for name, vals in stats.items() if name != "loss"},
@@ -299,13 +339,92 @@ def train(
             callback(metrics)
         if checkpoint and save_dir is not None and iteration % 10 == 0:
             save_model(policy, os.path.join(save_dir, env_id, f"model_{iteration}.pt"))
+        if stop_score is not None and eval_score >= stop_score:
+            break
     envs.close()
+    if evaluator is not None:
+        evaluator.close()
+        policy.load_state_dict(best_state)
 
     policy.eval()
     policy.history = history
     if save_dir is not None:
         save_run(policy, history, os.path.join(save_dir, env_id), env_id)
     return policy
+
+
+def selected_iteration(history):
+    """The iteration whose policy `train` returned: the best evaluated one, else the last."""
+    scores = [m.get("eval_score", float("nan")) for m in history]
+    if all(np.isnan(score) for score in scores):
+        return history[-1]["iteration"]
+    return history[int(np.nanargmax(scores))]["iteration"]
+
+
+def seed_everything(seed):
+    """Seed Python's, NumPy's and torch's global generators."""
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+
+
+def run_episodes(model, envs, seeds):
+    """Run one episode per env, each reset with its seed and stepped to its end, all together.
+
+    The episodes are exactly those of stepping each env alone (every env gets its own seed and
+    its own action from the policy); batching only shares the policy's forward pass.
+    Returns (totals, lengths, timed_out): each episode's total reward, its length, and whether
+    it ended by the time limit rather than by termination; arrays of len(seeds).
+    """
+    if len(envs) != len(seeds):
+        raise ValueError(f"run_episodes: {len(envs)} envs for {len(seeds)} seeds")
+    obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
+    totals, lengths = np.zeros(len(envs)), np.zeros(len(envs), dtype=int)
+    timed_out = np.zeros(len(envs), dtype=bool)
+    running = np.arange(len(envs))
+    while running.size:
+        with torch.no_grad():
+            actions = model.action_value(torch.as_tensor(obs[running], dtype=torch.float32))[0].numpy()
+        still_running = []
+        for i, action in zip(running, actions):
+            obs[i], reward, terminated, truncated, _ = envs[i].step(action)
+            totals[i] += reward
+            lengths[i] += 1
+            if terminated or truncated:
+                timed_out[i] = truncated and not terminated
+            else:
+                still_running.append(i)
+        running = np.array(still_running, dtype=int)
+    return totals, lengths, timed_out
+
+
+class Evaluator:
+    """Scores a policy on fresh episodes during training, apart from every training stream.
+
+    Each call draws `episodes` new reset seeds from a generator of its own (seeded from the
+    training seed) and samples actions under a forked torch generator, so evaluating changes
+    neither the training's random streams nor the policy's mode or statistics.
+    """
+
+    def __init__(self, env_id, episodes, seed):
+        self.envs = [make_env(env_id)() for _ in range(episodes)]
+        self.rng = np.random.default_rng([seed, EVAL_STREAM])
+        self.steps = 0
+
+    def __call__(self, policy):
+        seeds = self.rng.integers(2**31, size=len(self.envs))
+        mode = policy.training
+        policy.eval()
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(int(seeds[0]))
+            totals, lengths, _ = run_episodes(policy, self.envs, seeds)
+        policy.train(mode)
+        self.steps += int(lengths.sum())
+        return totals
+
+    def close(self):
+        for env in self.envs:
+            env.close()
 
 
 def save_model(policy, path):
@@ -403,6 +522,10 @@ HYPERPARAMETERS = {
     "reward_scale": (_bool, "scale rewards by the running std of the return (true/false)"),
     "init_log_std": (float, "initial log-std of a Gaussian policy"),
     "target_kl": (_optional_float, "early-stop an iteration's epochs above this approx-KL (or none)"),
+    "eval_every": (int, "iterations between evaluations on fresh episodes, once the training mean "
+                        "reaches the handout's target (0: never; the best evaluated policy is returned)"),
+    "eval_episodes": (int, "episodes per evaluation during training"),
+    "stop_score": (_optional_float, "stop training at the first evaluation reaching this mean (or none)"),
 }
 assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
 
@@ -458,13 +581,20 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
+def evaluation_seeds(seed, episodes):
+    """Reset seeds of `episodes` evaluation episodes, and torch's seed for their actions."""
+    seeds = np.random.default_rng(seed).integers(2**31, size=episodes)
+    torch.manual_seed(seed)
+    return seeds
+
+
 def run_evaluation(args):
     model = load_model(os.path.join(args.out, args.env, "model.pt"))
-    np.random.seed(args.eval_seed)
-    env = gym.make(args.env)
-    totals = episode_returns(model, env, args.episodes)
-    env.close()
-    print(evaluation_summary(args.env, totals))
+    envs = [gym.make(args.env) for _ in range(args.episodes)]
+    totals, _, timed_out = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
+    for env in envs:
+        env.close()
+    print(evaluation_summary(args.env, totals) + f"; {timed_out.sum()} ended by the time limit")
     if args.record:
         def act(obs):
             with torch.no_grad():

@@ -9,6 +9,7 @@ appended as soon as it ends, and runs already in the file are skipped, so an int
 resumes where it stopped. Every finished value is also added to tune.py's Optuna study, so the
 tuning record in hyperparameters.yaml lists it with the configurations the search tried.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import os
 import sys

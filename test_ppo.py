@@ -7,6 +7,7 @@ References are explicit loops and hand-written formulas (or torch.distributions)
 code's own earlier output.
 """
 import argparse
+import copy
 import math
 import subprocess
 import sys
@@ -255,6 +256,58 @@ def test_truncation_is_bootstrapped_and_termination_is_not():
     # the discounted reward-to-go: (1/5) sum_k (1 - gamma^k) / (1 - gamma), k = 1..5.
     expected = np.mean([(1 - gamma**k) / (1 - gamma) for k in range(1, 6)])
     assert learned_value("ConstantRewardTerminated-v0", gamma) == pytest.approx(expected, rel=0.05)
+
+
+# --- evaluation during training --------------------------------------------------------------
+
+class ScriptedEvaluator:
+    """Stands in for ppo.Evaluator: gives the scores it was handed, and keeps what it scored."""
+
+    def __init__(self, scores):
+        self.scores, self.states, self.steps = list(scores), [], 0
+
+    def __call__(self, policy):
+        self.states.append(copy.deepcopy(policy.state_dict()))
+        return np.array([self.scores.pop(0)])
+
+    def close(self):
+        pass
+
+
+def scripted_training(monkeypatch, scores, **kwargs):
+    evaluator = ScriptedEvaluator(scores)
+    monkeypatch.setattr(ppo, "Evaluator", lambda env_id, episodes, seed: evaluator)
+    monkeypatch.setitem(ppo.TARGETS, "CartPole-v0", -np.inf)  # evaluate at every eval_every
+    # 64 steps of 2 envs finish some random-policy episodes, so the first iteration has a mean.
+    policy = ppo.train(env_id="CartPole-v0", epochs=3, num_envs=2, num_steps=64, minibatch_size=64,
+                       eval_every=1, seed=0, save_dir=None, progress=False, **kwargs)
+    return policy, evaluator
+
+
+def test_training_returns_the_best_evaluated_policy(monkeypatch):
+    policy, evaluator = scripted_training(monkeypatch, [1.0, 5.0, 3.0])
+    assert len(evaluator.states) == 3 and ppo.selected_iteration(policy.history) == 2
+    best, last = evaluator.states[1], evaluator.states[2]
+    assert all(torch.equal(tensor, best[name]) for name, tensor in policy.state_dict().items())
+    assert not all(torch.equal(best[name], last[name]) for name in best)
+
+
+def test_training_stops_at_the_first_evaluation_reaching_stop_score(monkeypatch):
+    policy, evaluator = scripted_training(monkeypatch, [1.0, 5.0, 9.0], stop_score=4.0)
+    assert [m["iteration"] for m in policy.history] == [1, 2]
+    assert [m["eval_score"] for m in policy.history] == [1.0, 5.0]
+
+
+def test_evaluation_leaves_the_training_streams_and_mode_alone():
+    policy = ppo.make_policy(gym.make("CartPole-v0"))
+    policy.train()
+    torch_state, numpy_state = torch.get_rng_state(), np.random.get_state()[1].copy()
+    first = ppo.Evaluator("CartPole-v0", 4, seed=5)(policy)
+    assert policy.training
+    assert torch.equal(torch.get_rng_state(), torch_state)
+    assert np.array_equal(np.random.get_state()[1], numpy_state)
+    # Seeded from the training seed: the same seed scores the same episodes.
+    assert np.array_equal(first, ppo.Evaluator("CartPole-v0", 4, seed=5)(policy))
 
 
 # --- saving, loading and the command line ----------------------------------------------------

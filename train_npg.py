@@ -22,6 +22,7 @@ if __name__ == "__main__":
     # run as a script, so that an importing process (and its PyTorch) keeps its own setting.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import cpu_pin  # noqa: F401,E402  (first: pins the CPU code paths before numpy and torch load)
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 

@@ -16,6 +16,7 @@ A trial's objective is the mean over --seeds training seeds of the evaluation sc
 episodes); its training time is recorded beside it. A trial whose first seed's learning curve
 falls below the median of earlier trials at the same fraction of the step budget is pruned.
 """
+import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
 import contextlib
 import fcntl
