@@ -5,7 +5,9 @@
 Reads only files that committed commands wrote (each figure and table names its command):
   learned_policy/NPG/rewards.csv, answers/npg_seeds.csv     python train_npg.py [--seeds 0-19]
   learned_policy/<env>/metrics.csv                          python ppo.py --env <env>
+  answers/bench/<env>__validation.csv                       python bench_ppo.py --env <env> --seeds 1000-1019 --csv ...
   answers/bench/<env>.csv                                   python bench_ppo.py --env <env> --seeds 0-9 --csv ...
+  answers/bench/earlier_block/<env>.csv                     the same, at commit 96a7391 (the block the sweeps ran)
   answers/sweeps/<env>__<param>.csv                         python sweeps.py --env <env> --param <param> ...
   hyperparameters.yaml (blocks and tuning_record)           python tune.py ...
 Rerunning it on the same logs rewrites the same files. Missing logs are named in the report
@@ -24,7 +26,7 @@ import yaml
 
 import ppo
 from common import atomic_path, plt, read_csv, save_figure
-from experiments import first_reaching, summarize
+from experiments import TUNING_SEEDS, VALIDATION_SEEDS, first_reaching, summarize
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANSWERS = os.path.join(HERE, "answers")
@@ -32,6 +34,15 @@ ENVS = list(ppo.TARGETS)
 SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.0, 0.25, 0.5, 1.0]}
 ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
 NPG_TARGET = 190
+# The seed benchmarks of bench_ppo.py: the final block on the validation seeds (out of sample: no
+# tuning ever ran them) and on the tuning seeds (in sample), and the earlier block that the sweeps
+# of 2.7 ran, before evaluation during training and the CPU pins (commit 96a7391).
+BENCH = {
+    "validation": ("answers/bench/{env}__validation.csv", VALIDATION_SEEDS),
+    "tuning": ("answers/bench/{env}.csv", TUNING_SEEDS),
+    "earlier": ("answers/bench/earlier_block/{env}.csv", TUNING_SEEDS),
+}
+EARLIER_COMMIT = "96a7391"
 TEXT_WIDTH_PT = 520  # about A4's width less fpdf2's 1 cm margins, in points
 
 
@@ -42,6 +53,16 @@ def rel(path):
 def load(path):
     full = os.path.join(HERE, path)
     return read_csv(full) if os.path.exists(full) else None
+
+
+def bench_command(env, kind):
+    path, seeds = BENCH[kind]
+    command = f"python bench_ppo.py --env {env} --seeds {seeds} --csv {path.format(env=env)}"
+    return command if kind != "earlier" else f"{command} (at commit {EARLIER_COMMIT})"
+
+
+def load_bench(env, kind):
+    return load(BENCH[kind][0].format(env=env))
 
 
 class Report:
@@ -129,20 +150,26 @@ def section_ppo_env(report, env_id, blocks, record):
                "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False, default_flow_style=None).strip()
                + "\n```")
 
-    bench = load(f"answers/bench/{env_id}.csv")
-    if bench is None:
-        report.missing(f"the {env_id} seed benchmark",
-                       f"python bench_ppo.py --env {env_id} --seeds 0-9 --csv answers/bench/{env_id}.csv")
-    else:
-        report.add(f"Score of the final configuration for each training seed: mean +- std of the total reward over "
-                   f"100 fresh evaluation episodes (`python bench_ppo.py --env {env_id} --seeds 0-9 --csv "
-                   f"answers/bench/{env_id}.csv`, sequential runs on the 2-core machine):")
-        report.table(["training seed", "score (100 episodes)", "training s", "env steps to rolling mean >= target"],
+    labels = {"validation": f"validation seeds {VALIDATION_SEEDS}, out of sample: no tuning, sweep or block "
+                            "choice ever ran them",
+              "tuning": f"tuning seeds {TUNING_SEEDS}, in sample: the block was chosen on them"}
+    for kind, label in labels.items():
+        bench = load_bench(env_id, kind)
+        if bench is None:
+            report.missing(f"the {env_id} benchmark on the {kind} seeds", bench_command(env_id, kind))
+            continue
+        report.add(f"The final configuration on the {label} (`{bench_command(env_id, kind)}`, one training at a "
+                   "time on the 2-core machine). Score: mean +- std of the total reward over 100 fresh evaluation "
+                   "episodes; training time and env steps include the evaluations during training:")
+        report.table(["training seed", "score (100 episodes)", "training s", "env steps (training + evaluation)",
+                      "policy returned: iteration (of)"],
                      [[r["seed"], f"{r['score']:.2f} +- {r['score_std']:.2f}", f"{r['train_s']:.1f}",
-                       "never" if r["steps_to_target"] is None else f"{r['steps_to_target']:.0f}"] for r in bench])
+                       f"{r['env_steps']:,} + {r['eval_steps']:,}", f"{r['selected_iteration']} ({r['iterations']})"]
+                      for r in bench])
         s = summarize(bench)
         report.add(f"{s['passed']} of {s['seeds']} seeds reach {target:g}; mean score {s['score_mean']:.2f}, "
                    f"min {s['score_min']:.2f}; median training time {s['train_s_median']:.1f} s.")
+    bench = load_bench(env_id, "tuning")
 
     metrics = load(f"learned_policy/{env_id}/metrics.csv")
     if metrics is None:
@@ -181,13 +208,13 @@ def section_ppo_env(report, env_id, blocks, record):
     if best is not None and short_config(best["config"], final) != "(the final block)":
         text = (f"The highest mean in the record is trial {best['trial']} ({short_config(best['config'], final)}: "
                 f"{best['score_mean']:.2f} over {len(best['scores'])} seeds). The final block was chosen on the "
-                "10-seed benchmark, for the share of seeds reaching the target and the training time; the "
+                "tuning seeds' benchmark, for the share of seeds reaching the target and the training time; the "
                 "configurations with a higher mean over fewer seeds were not benchmarked on 10 seeds.")
         if bench is not None:
             low, high = min(r["score"] for r in bench), max(r["score"] for r in bench)
             inside = low <= best["score_mean"] <= high
-            text += (f" That mean lies {'inside' if inside else 'outside'} the range of the final block's 10 "
-                     f"benchmark seeds ({low:.2f} to {high:.2f}).")
+            text += (f" That mean lies {'inside' if inside else 'outside'} the range of the final block's "
+                     f"{len(bench)} tuning seeds ({low:.2f} to {high:.2f}).")
         report.add(text)
 
 
@@ -283,7 +310,7 @@ def ablation_rows(report):
     """
     table = []
     for env, params in ABLATIONS.items():
-        bench = load(f"answers/bench/{env}.csv")
+        bench = load_bench(env, "earlier")
         groups, seeds = [], set()
         for param in params:
             rows, _ = sweep_rows(env, param)
@@ -295,7 +322,7 @@ def ablation_rows(report):
             groups += [(f"{param}={value}", [r for r in rows if r["value"] == value]) for value in sweep_values(rows)]
         if not groups:
             continue
-        groups.insert(0, ("none (final block)", [r for r in bench if r["seed"] in seeds]))
+        groups.insert(0, ("none (the block the sweeps ran)", [r for r in bench if r["seed"] in seeds]))
         for label, runs in groups:
             scores = [r["score"] for r in runs]
             steps = [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None]
@@ -363,7 +390,7 @@ def final_block_repeats():
     """(equal, compared): the sweeps' runs of the final block against the benchmark's run of the same seed."""
     equal = compared = 0
     for env in ENVS:
-        final, bench = ppo.load_hyperparameters(env), load(f"answers/bench/{env}.csv") or []
+        final, bench = ppo.load_hyperparameters(env), load_bench(env, "earlier") or []
         by_seed = {r["seed"]: r["score"] for r in bench}
         for param in SWEEPS:
             rows, _ = sweep_rows(env, param)
@@ -476,7 +503,7 @@ def action_space_reading():
     """Discrete vs. continuous: the adaptations' measured worth, and the seed-to-seed consistency."""
     spreads = []
     for env in ENVS:
-        bench = load(f"answers/bench/{env}.csv")
+        bench = load_bench(env, "earlier")
         if bench:
             scores = [r["score"] for r in bench]
             spreads.append(f"{env} {np.std(scores):.2f} ({100 * np.std(scores) / abs(ppo.TARGETS[env]):.1f}% of "
@@ -575,8 +602,12 @@ def section_analysis(report, record):
     facts = policy_facts()
     report.add("## 2.7 Analysis",
                "Each answer rests on the experiments shown with it: the tuning record (all configurations tried), "
-               "one-factor sweeps around the final blocks (3 training seeds per value, 100 evaluation episodes "
-               "per seed) and the 10-seed benchmarks. The environments differ in: " +
+               "one-factor sweeps (3 training seeds per value, 100 evaluation episodes per seed) and the seed "
+               "benchmarks. The sweeps ran around the blocks as they were at commit " + EARLIER_COMMIT + ", which "
+               "trained for all their epochs and returned the last policy, on unpinned CPU code paths; the final "
+               "blocks differ from those only by the evaluation during training (eval_every, stop_score and a "
+               "larger epochs budget), so the sweeps compare settings with each other and with that earlier "
+               "block, and their 'final block' rows are that block. The environments differ in: " +
                "; ".join(f"**{env}**: {facts}" for env, facts in ENV_FACTS.items()) + ". " + policy_sentence(facts)
                + " So the trained CartPole policy is still far from deterministic in the states it visits: many "
                "policies reach 200; the LunarLander policy is half-way to deterministic; the Reacher policy ends "
@@ -630,7 +661,8 @@ def section_action_spaces(report, facts):
                "choices. Each row below removes one of them (LunarLander's observation normalisation is shown "
                "for comparison), on training seeds 0-2, made by `python sweeps.py --env <env> --param <name> "
                "--values <value> --seeds 0-2` with the row's name=value; the final block's row is the same seeds' "
-               "runs in the seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9`). A run is fixed by its "
+               "runs in that block's seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9` at commit "
+               "{EARLIER_COMMIT}). A run is fixed by its "
                "configuration and seed: of the sweeps' runs that repeat a final block, %d of %d score exactly "
                "what the benchmark's run of the same seed scored." % final_block_repeats())
     rows = ablation_rows(report)
@@ -644,7 +676,7 @@ def section_sample_efficiency(report, facts):
     report.add("### Sample efficiency")
     rows, medians = [], {}
     for env in ENVS:
-        bench = load(f"answers/bench/{env}.csv")
+        bench = load_bench(env, "validation")
         if bench is None:
             continue
         s = summarize(bench)
@@ -661,7 +693,7 @@ def section_sample_efficiency(report, facts):
                   "committed model (seed 42): target reached after"], rows)
     if medians:
         order = sorted(medians, key=lambda e: medians[e][0])
-        report.add("Measured (`python bench_ppo.py --env <env> --seeds 0-9`, rolling mean of the last 100 training "
+        report.add(f"Measured (`python bench_ppo.py --env <env> --seeds {VALIDATION_SEEDS}`, rolling mean of the last 100 training "
                    "episodes; the last column from `learned_policy/<env>/metrics.csv`, written by `python ppo.py --env "
                    "<env>` with the block's seed 42): ordered by env steps, " +
                    ", ".join(f"{env} {medians[env][0]:,.0f} (reached by {medians[env][1]}/{medians[env][2]} seeds)"
@@ -719,22 +751,25 @@ def tuning_spread(report, record):
 
 
 def results_table():
-    """The README's results table, from the seed benchmarks."""
-    lines = ["| env | target | score over training seeds 0-9 (100 episodes each) | seeds at target | "
-             "median training time | median env steps to target |", "|---|---|---|---|---|---|"]
+    """The README's results table: the final blocks on the validation seeds, the tuning seeds apart."""
+    lines = [f"| env | target | validation seeds {VALIDATION_SEEDS} (out of sample): mean, min | at target | "
+             f"median training time | tuning seeds {TUNING_SEEDS} (in sample): mean, min | at target |",
+             "|---|---|---|---|---|---|---|"]
     for env in ENVS:
-        bench = load(f"answers/bench/{env}.csv")
-        if bench is None:
-            lines.append(f"| {env} | {ppo.TARGETS[env]:g} | not measured yet | | | |")
-            continue
-        s = summarize(bench)
-        steps = s["steps_to_target_median"]
-        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | mean {s['score_mean']:.2f}, min {s['score_min']:.2f} | "
-                     f"{s['passed']}/{s['seeds']} | {s['train_s_median']:.0f} s | "
-                     f"{'never' if steps is None else f'{steps:,.0f}'} |")
+        cells = []
+        for kind in ("validation", "tuning"):
+            bench = load_bench(env, kind)
+            if bench is None:
+                cells.append(["not measured yet", "", ""] if kind == "validation" else ["not measured yet", ""])
+                continue
+            s = summarize(bench)
+            cells.append([f"{s['score_mean']:.2f}, {s['score_min']:.2f}", f"{s['passed']}/{s['seeds']}"]
+                         + ([f"{s['train_s_median']:.0f} s"] if kind == "validation" else []))
+        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | " + " | ".join(cells[0] + cells[1]) + " |")
     lines.append("")
-    lines.append("Measured with `python bench_ppo.py --env <env> --seeds 0-9` on 2 CPU cores, one training at "
-                 "a time; the table is written by `python make_report.py`.")
+    lines.append("Each score is the mean over 100 fresh evaluation episodes of one training seed; measured with "
+                 f"`python bench_ppo.py --env <env> --seeds {VALIDATION_SEEDS}` (and `--seeds {TUNING_SEEDS}`) on "
+                 "2 CPU cores, one training at a time; the table is written by `python make_report.py`.")
     return "\n".join(lines)
 
 

@@ -157,6 +157,7 @@ def train(
     target_kl=None,
     eval_every=0,
     eval_episodes=100,
+    eval_from=None,
     stop_score=None,
     num_threads=1,
     save_dir="learned_policy",
@@ -171,10 +172,11 @@ def train(
     the returned policy is the best one an evaluation scored, and training stops early once one
     reaches stop_score, so a returned policy has passed on episodes nobody trained on:
       eval_every     iterations between evaluations, which start once the rolling mean of the
-                     training episodes reaches the handout's target; the last iteration is
-                     always evaluated (0: never evaluate)
+                     training episodes reaches eval_from; the last iteration is always
+                     evaluated (0: never evaluate)
       eval_episodes  episodes per evaluation, each freshly seeded from `seed` and run to its
                      end with the stochastic policy, as `val` runs them
+      eval_from      rolling training mean from which to evaluate (None: the handout's target)
       stop_score     stop at the first evaluation whose mean reaches it (None: run all epochs)
     Beyond the handout's arguments:
       hidden_sizes   widths of the actor's and the critic's hidden layers
@@ -227,6 +229,8 @@ def train(
 
     next_obs, _ = envs.reset(seed=seed)
     evaluator = Evaluator(env_id, eval_episodes, seed) if eval_every else None
+    if eval_from is None:
+        eval_from = TARGETS.get(env_id, -np.inf)
     best_score, best_state = -np.inf, None
     episode_return = np.zeros(num_envs)
     discounted_return = np.zeros(num_envs)  # what reward_scale divides by the std of
@@ -312,7 +316,7 @@ def train(
         mean_return = float(np.mean(recent_returns)) if recent_returns else float("nan")
         eval_score = float("nan")
         if evaluator is not None and (iteration == epochs or (
-                iteration % eval_every == 0 and mean_return >= TARGETS.get(env_id, -np.inf))):
+                iteration % eval_every == 0 and mean_return >= eval_from)):
             eval_score = float(evaluator(policy).mean())
             if eval_score > best_score:
                 best_score, best_state = eval_score, copy.deepcopy(policy.state_dict())
@@ -525,6 +529,7 @@ HYPERPARAMETERS = {
     "eval_every": (int, "iterations between evaluations on fresh episodes, once the training mean "
                         "reaches the handout's target (0: never; the best evaluated policy is returned)"),
     "eval_episodes": (int, "episodes per evaluation during training"),
+    "eval_from": (_optional_float, "rolling training mean from which evaluations start (none: the target)"),
     "stop_score": (_optional_float, "stop training at the first evaluation reaching this mean (or none)"),
 }
 assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)

@@ -277,10 +277,9 @@ class ScriptedEvaluator:
 def scripted_training(monkeypatch, scores, **kwargs):
     evaluator = ScriptedEvaluator(scores)
     monkeypatch.setattr(ppo, "Evaluator", lambda env_id, episodes, seed: evaluator)
-    monkeypatch.setitem(ppo.TARGETS, "CartPole-v0", -np.inf)  # evaluate at every eval_every
     # 64 steps of 2 envs finish some random-policy episodes, so the first iteration has a mean.
     policy = ppo.train(env_id="CartPole-v0", epochs=3, num_envs=2, num_steps=64, minibatch_size=64,
-                       eval_every=1, seed=0, save_dir=None, progress=False, **kwargs)
+                       eval_every=1, eval_from=-np.inf, seed=0, save_dir=None, progress=False, **kwargs)
     return policy, evaluator
 
 
