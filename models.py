@@ -73,15 +73,25 @@ class RunningMeanStd(nn.Module):
 
 
 class ObservationNormalizer(RunningMeanStd):
-    """(x - mean) / std, clipped to +-clip; starts at mean 0, std 1."""
+    """(x - mean) / std, clipped to +-clip; starts at mean 0, std 1.
+
+    The float32 mean and std that the network's inputs need are buffers of their own, refreshed by
+    `update`: the policy runs at every env step, the statistics change once per iteration.
+    """
 
     def __init__(self, shape, clip=10.0, eps=1e-8):
         super().__init__(shape)
         self.clip, self.eps = clip, eps
+        self.register_buffer("mean32", self.mean.float())
+        self.register_buffer("std32", torch.sqrt(self.var + eps).float())
+
+    def update(self, batch):
+        super().update(batch)
+        self.mean32.copy_(self.mean)
+        self.std32.copy_(torch.sqrt(self.var + self.eps))
 
     def forward(self, x):
-        std = torch.sqrt(self.var + self.eps).to(x.dtype)
-        return torch.clamp((x - self.mean.to(x.dtype)) / std, -self.clip, self.clip)
+        return torch.clamp((x - self.mean32) / self.std32, -self.clip, self.clip)
 
 
 class _ActorCriticBase(nn.Module):
@@ -130,8 +140,12 @@ class ActorCritic(_ActorCriticBase):
         return torch.log_softmax(self.actor(x), dim=-1)
 
     def sample(self, log_probs):
-        flat = log_probs.exp().reshape(-1, log_probs.shape[-1])
-        return torch.multinomial(flat, 1).reshape(log_probs.shape[:-1])
+        # Inverse CDF: the first action whose cumulative probability exceeds u ~ U(0, 1), one
+        # uniform per state (torch.multinomial costs several times more on these small batches).
+        cdf = log_probs.exp().cumsum(-1)
+        u = torch.rand(cdf.shape[:-1] + (1,))
+        # Rounding can leave the last cumulative probability a hair below u: clip to a valid index.
+        return (cdf < u).sum(-1).clamp(max=cdf.shape[-1] - 1)
 
     def log_prob_entropy(self, log_probs, action):
         log_prob = log_probs.gather(-1, action.long().unsqueeze(-1)).squeeze(-1)

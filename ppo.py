@@ -96,6 +96,39 @@ def ppo_loss(agent, states, actions, advantages, logprobs, returns,
                           clip_ratio, ent_coef, vf_coef)["loss"]
 
 
+class Adam:
+    """Adam (Kingma and Ba, 2015), with eps added outside the square root as torch.optim.Adam does.
+
+    m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;
+    theta <- theta - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)
+
+    Written out because the first torch.optim optimizer a process builds imports torch._dynamo,
+    about 2 s of every training's start-up on these machines.
+    """
+
+    def __init__(self, params, lr, betas=(0.9, 0.999), eps=1e-8):
+        self.params = list(params)
+        self.lr, self.betas, self.eps, self.t = lr, betas, eps, 0
+        self.m = [torch.zeros_like(p) for p in self.params]
+        self.v = [torch.zeros_like(p) for p in self.params]
+
+    def zero_grad(self):
+        for p in self.params:
+            p.grad = None
+
+    @torch.no_grad()
+    def step(self):
+        self.t += 1
+        b1, b2 = self.betas
+        bias1, bias2 = 1 - b1**self.t, 1 - b2**self.t
+        for p, m, v in zip(self.params, self.m, self.v):
+            if p.grad is None:
+                continue
+            m.mul_(b1).add_(p.grad, alpha=1 - b1)
+            v.mul_(b2).addcmul_(p.grad, p.grad, value=1 - b2)
+            p.addcdiv_(m, (v / bias2).sqrt_().add_(self.eps), value=-self.lr / bias1)
+
+
 def make_env(env_id, **kwargs):
     """A thunk that builds one env, for gym.vector.SyncVectorEnv."""
     def env_fn():
@@ -201,6 +234,7 @@ def train(
     """
     check_env_id(env_id)
     batch_size = num_steps * num_envs
+    minibatches = -(-batch_size // minibatch_size)  # per epoch; the last may be smaller
     sizes = dict(epochs=epochs, num_envs=num_envs, num_steps=num_steps,
                  minibatch_size=minibatch_size, update_epochs=update_epochs, eval_episodes=eval_episodes)
     for name, size in sizes.items():
@@ -215,7 +249,7 @@ def train(
 
     envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
     policy = make_policy(envs, tuple(hidden_sizes), obs_norm, init_log_std)
-    optimizer = torch.optim.Adam(policy.parameters(), lr=lr, eps=1e-5)
+    optimizer = Adam(policy.parameters(), lr=lr, eps=1e-5)
     return_scaler = RunningMeanStd() if reward_scale else None
 
     obs_shape, act_shape = envs.single_observation_space.shape, envs.single_action_space.shape
@@ -242,7 +276,7 @@ def train(
     for iteration in bar:
         iteration_start = time.perf_counter()
         if anneal_lr:
-            optimizer.param_groups[0]["lr"] = lr * (1 - (iteration - 1) / epochs)
+            optimizer.lr = lr * (1 - (iteration - 1) / epochs)
 
         # 1. Collect num_steps x num_envs transitions with the current policy.
         policy.train()
@@ -305,8 +339,8 @@ def train(
                 nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
                 optimizer.step()
                 for name, term in terms.items():
-                    stats[name].append(term.item())
-            if target_kl is not None and np.mean(stats["approx_kl"][-(batch_size // minibatch_size):]) > target_kl:
+                    stats[name].append(term.detach())
+            if target_kl is not None and torch.stack(stats["approx_kl"][-minibatches:]).mean() > target_kl:
                 break
         # Statistics change between iterations only, so stored log-probs match the update's.
         policy.update_obs_norm(b_states)
@@ -333,8 +367,8 @@ def train(
             "update_s": update_end - collect_end,
             "eval_s": now - update_end,
             "wall_s": now - start,
-            "lr": optimizer.param_groups[0]["lr"],
-            **{name: float(np.mean(vals)) for name, vals in stats.items() if name != "loss"},
+            "lr": optimizer.lr,
+            **{name: torch.stack(vals).mean().item() for name, vals in stats.items() if name != "loss"},
             "explained_variance": explained_variance(b_values, b_returns),
         }
         history.append(metrics)

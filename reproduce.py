@@ -2,7 +2,7 @@
 
     python reproduce.py                  # npg, ppo, report, in order (about 6 minutes on 2 cores)
     python reproduce.py --only ppo       # one part: npg, ppo, report, bench, sweeps
-    python reproduce.py --only bench     # the 10-seed benchmarks of answers/bench/ (about 45 minutes)
+    python reproduce.py --only bench     # the seed benchmarks of answers/bench/ (validation and tuning seeds)
     python reproduce.py --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
 
 The report is built from the committed benchmark and sweep logs, so the default run leaves those
@@ -16,6 +16,8 @@ import sys
 import time
 
 PPO_ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
+# As in experiments.py, which this launcher does not import (it would load torch just for two strings).
+TUNING_SEEDS, VALIDATION_SEEDS = "0-9", "1000-1019"
 STEPS = {
     "npg": [
         "train_npg.py",
@@ -27,7 +29,10 @@ STEPS = {
         f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif",
     )],
     "report": ["make_report.py"],
-    "bench": [f"bench_ppo.py --env {env} --seeds 0-9 --csv answers/bench/{env}.csv" for env in PPO_ENVS],
+    "bench": [step for env in PPO_ENVS for step in (
+        f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS} --csv answers/bench/{env}__validation.csv",
+        f"bench_ppo.py --env {env} --seeds {TUNING_SEEDS} --csv answers/bench/{env}.csv",
+    )],
     "sweeps": [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2"
                for env in PPO_ENVS for param, values in (("ent_coef", "0 0.001 0.01 0.05"),
                                                          ("vf_coef", "0 0.25 0.5 1.0"))]

@@ -159,6 +159,9 @@ def test_discrete_sampling_follows_the_probabilities():
     logits = model.actor(state).detach().numpy().astype(np.float64)
     probs = np.exp(logits) / np.exp(logits).sum()
     np.testing.assert_allclose(counts / 6000, probs, atol=0.03)
+    # A batch of the same state: one draw per row, with the same frequencies.
+    batch_counts = np.bincount(model.action_value(state.expand(6000, 2))[0].numpy(), minlength=3)
+    np.testing.assert_allclose(batch_counts / 6000, probs, atol=0.03)
 
 
 @pytest.mark.parametrize("make", [lambda: ActorCritic(4, 2), lambda: ContinuousActorCritic(4, 2)])
@@ -212,6 +215,21 @@ def test_observation_normalizer_matches_numpy():
     data = np.concatenate(batches)
     np.testing.assert_allclose(model.obs_norm.mean.numpy(), data.mean(0), rtol=1e-5)
     np.testing.assert_allclose(model.obs_norm.var.numpy(), data.var(0), rtol=1e-4)
+    x = rng.normal(loc=5, scale=3, size=(4, 3))
+    expected = np.clip((x - data.mean(0)) / np.sqrt(data.var(0) + 1e-8), -10, 10)
+    normalised = model.obs_norm(torch.tensor(x, dtype=torch.float32))
+    np.testing.assert_allclose(normalised.numpy(), expected, rtol=1e-5, atol=1e-5)
+    # A policy restored from a state dict normalises with the restored statistics.
+    fresh = ActorCritic(3, 2, obs_norm=True)
+    fresh.load_state_dict(model.state_dict())
+    assert torch.equal(fresh.obs_norm(torch.tensor(x, dtype=torch.float32)), normalised)
+
+
+def test_trainer_folds_every_collected_state_into_the_normaliser():
+    policy = ppo.train(env_id="CartPole-v0", epochs=3, num_envs=2, num_steps=32, minibatch_size=32,
+                       obs_norm=True, seed=1, save_dir=None, progress=False)
+    assert policy.obs_norm.count.item() == pytest.approx(1e-4 + 3 * 2 * 32)
+    assert policy.obs_norm.mean.abs().sum() > 0
 
 
 # --- episode ends in the trainer -------------------------------------------------------------
@@ -256,6 +274,25 @@ def test_truncation_is_bootstrapped_and_termination_is_not():
     # the discounted reward-to-go: (1/5) sum_k (1 - gamma^k) / (1 - gamma), k = 1..5.
     expected = np.mean([(1 - gamma**k) / (1 - gamma) for k in range(1, 6)])
     assert learned_value("ConstantRewardTerminated-v0", gamma) == pytest.approx(expected, rel=0.05)
+
+
+# --- the optimiser ---------------------------------------------------------------------------
+
+def test_adam_matches_torch_optim_adam():
+    torch.manual_seed(0)
+    ours, reference = torch.nn.Linear(3, 2), torch.nn.Linear(3, 2)
+    reference.load_state_dict(ours.state_dict())
+    adam = ppo.Adam(ours.parameters(), lr=0.01, eps=1e-5)
+    torch_adam = torch.optim.Adam(reference.parameters(), lr=0.01, eps=1e-5)
+    for step in range(20):
+        x = torch.randn(8, 3)
+        for model, optimizer in ((ours, adam), (reference, torch_adam)):
+            optimizer.zero_grad()
+            (model(x) ** 2).mean().backward()
+            optimizer.step()
+        adam.lr = torch_adam.param_groups[0]["lr"] = 0.01 * (1 - step / 20)  # as anneal_lr changes it
+    for a, b in zip(ours.parameters(), reference.parameters()):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
 
 
 # --- evaluation during training --------------------------------------------------------------
