@@ -1,25 +1,40 @@
-"""Build submit.zip from the committed tree (handout Section 3).
+"""Build submit.zip from the committed tree (handout Section 3), and check it as the grader runs it.
 
     python make_submit.py                   # write submit.zip from HEAD
+    python make_submit.py --check           # unpack it into an empty folder, run the grader's calls there
+    python make_submit.py --check --quick   # the same without the grader's two trainings
 
 The zip is made from the HEAD commit, not from the work tree: a listed file with uncommitted
 changes goes in as committed (a note names it), and an untracked file never goes in. It holds
 the handout's files, answers/answers.pdf at its root as answers.pdf, and every module of this
 project that those files import, directly or through each other (found by parsing their
 imports), so the zip works on its own. Logs, caches and the tuning database stay out.
+
+--check runs each check in a fresh Python process whose current folder, and only project
+folder on sys.path, is the unpacked zip, so every import comes from the zip. Checks: the
+listed files are there; the handout's modules import; each yaml block binds to ppo.train; the
+NPG functions on random inputs (shapes, probabilities summing to 1, a symmetric PSD Fisher
+matrix, eta > 0); expert_theta.npy over 100 episodes; each committed model.pt loaded with
+torch.load and scored with val; and, without --quick, the grader's own run for CartPole-v0
+and LunarLander-v2, train(env_id=env_id, **hyps[env_id]) then val(model, make_env(env_id)(),
+100), timed against its 20-minute timeout. It ends with one table and exits 1 if a check fails.
 """
 import argparse
 import ast
 import collections
+import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 import zipfile
 
 from common import atomic_path, fail
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_ZIP = os.path.join(HERE, "submit.zip")
+CHECKS_SCRIPT = os.path.join(HERE, "submit_checks.py")
 
 # The submission, stated once. Files written by hand:
 SOURCES = ["npg_utils.py", "train_npg.py", "test_npg.py", "models.py", "ppo.py", "test_ppo.py", "tune.py",
@@ -32,6 +47,17 @@ ARTEFACTS = {
     "answers/answers.pdf": "python make_report.py",
 }
 ZIP_NAMES = {"answers/answers.pdf": "answers.pdf"}  # the handout wants the report at the zip's root
+
+# What the course grader asserts of val over 100 episodes, strictly above: 195 for both envs it
+# retrains (for LunarLander-v2 too, under the handout's 200); Reacher-v4's is the handout's -7.
+GRADER_THRESHOLDS = {"CartPole-v0": 195.0, "LunarLander-v2": 195.0, "Reacher-v4": -7.0}
+RETRAINED = ["CartPole-v0", "LunarLander-v2"]  # the envs the grader trains with their yaml block
+NPG_THRESHOLD = 190.0  # handout 1.5: "average reward of over 190"
+GRADER_TIMEOUT_S = 20 * 60
+# The handout's rule for that timeout on a slower machine: "trains in less than 12 minutes on
+# your local machine".
+LOCAL_BUDGET_S = 12 * 60
+HEARTBEAT_S = 30  # a progress line this often while a check runs
 
 Entry = collections.namedtuple("Entry", "name path note")  # name in the zip, path in HEAD, why it is in
 
@@ -164,7 +190,152 @@ def build(repo, out):
         print(f"note: uncommitted changes to {', '.join(changed)} are not in the zip, which holds HEAD's "
               "version (commit, then run this again, to submit them)")
     total = sum(len(head.read(entry.path)) for entry in entries)
-    print(f"wrote {shown(out)}: {len(entries)} files, {total:,} B, {os.path.getsize(out):,} B zipped")
+    check_arg = "" if out == DEFAULT_ZIP else f" {shown(out)}"
+    print(f"wrote {shown(out)}: {len(entries)} files, {total:,} B, {os.path.getsize(out):,} B "
+          f"zipped; check it with: python make_submit.py --check{check_arg}")
+
+
+# --- --check ----------------------------------------------------------------------------------
+
+def run_check(folder, args):
+    """Run `submit_checks.py args` in a fresh Python inside `folder`: (figures, None) or (None, reason)."""
+    # PYTHONPATH replaces the caller's, which might name this repository; -P keeps
+    # submit_checks.py's folder (this repository) off sys.path.
+    env = {**os.environ, "PYTHONPATH": folder}
+    start = time.perf_counter()
+    with subprocess.Popen([sys.executable, "-P", CHECKS_SCRIPT, *args], cwd=folder, env=env, text=True,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE) as process:
+        while True:
+            try:
+                out, err = process.communicate(timeout=HEARTBEAT_S)
+                break
+            except subprocess.TimeoutExpired:
+                elapsed = time.perf_counter() - start
+                if elapsed > GRADER_TIMEOUT_S:
+                    process.kill()
+                    process.communicate()
+                    return None, f"still running after {elapsed:.0f} s, past the grader's timeout"
+                print(f"      ... {elapsed:.0f} s", flush=True)
+    if process.returncode != 0:
+        # The last line of a traceback is the exception; tqdm's bars end their lines with \r.
+        lines = [line.strip() for line in err.replace("\r", "\n").splitlines() if line.strip()]
+        return None, lines[-1] if lines else f"exit code {process.returncode}"
+    try:
+        return json.loads(out.splitlines()[-1]), None
+    except (IndexError, ValueError):
+        return None, "the check printed no result line"
+
+
+def score_judge(threshold):
+    """A judge of a check's figures holding a mean score: (passed, figure)."""
+    def judge(figures):
+        passed = figures["score"] > threshold
+        relation = ">" if passed else "<="
+        return passed, (f"mean {figures['score']:.2f} over {figures['episodes']} episodes, "
+                        f"{relation} {threshold:g}")
+    return judge
+
+
+def training_judge(threshold):
+    """The score as `score_judge` judges it, and the training inside the handout's local budget."""
+    def judge(figures):
+        scored, score_text = score_judge(threshold)(figures)
+        seconds = figures["train_s"] + figures["val_s"]
+        timing = (f"train {figures['train_s']:.0f} s + val {figures['val_s']:.0f} s = {seconds:.0f} s of the "
+                  f"grader's {GRADER_TIMEOUT_S} s timeout ({seconds / GRADER_TIMEOUT_S:.0%})")
+        in_time = figures["train_s"] < LOCAL_BUDGET_S
+        if not in_time:
+            timing += f", over the handout's {LOCAL_BUDGET_S // 60} min here"
+        return scored and in_time, f"{score_text}; {timing}"
+    return judge
+
+
+def problems_judge(text_if_none):
+    return lambda figures: (not figures["problems"], "; ".join(figures["problems"]) or text_if_none)
+
+
+def check_plan(quick):
+    """(title, arguments of submit_checks.py or None to skip, judge of its figures) of each check."""
+    modules = [path[:-3] for path in SOURCES if path.endswith(".py")]
+
+    def imports_judge(figures):
+        helpers = f"; helpers they use: {', '.join(figures['helpers'])}" if figures["helpers"] else ""
+        return True, f"{len(modules)} handout modules import from the zip alone{helpers}"
+
+    return [
+        ("imports", ["imports", *modules], imports_judge),
+        ("yaml blocks", ["yaml_blocks", *GRADER_THRESHOLDS],
+         problems_judge(f"{len(GRADER_THRESHOLDS)} blocks bind to ppo.train(env_id=..., **block)")),
+        ("NPG functions", ["npg_functions"], problems_judge("shapes and invariants hold on random inputs")),
+        ("NPG expert_theta.npy", ["npg_theta"], score_judge(NPG_THRESHOLD)),
+        *[(f"{env} model.pt", ["committed_model", env], score_judge(threshold))
+          for env, threshold in GRADER_THRESHOLDS.items()],
+        # Last, because the grader's train() saves over learned_policy/<env>/model.pt of the folder.
+        *[(f"{env} training", None if quick else ["training", env],
+           training_judge(GRADER_THRESHOLDS[env])) for env in RETRAINED],
+    ]
+
+
+def contents_check(names):
+    """The zip has each listed file; the .py files beyond the list are the helpers."""
+    listed = [ZIP_NAMES.get(path, path) for path in SOURCES + list(ARTEFACTS)]
+    lacking = [name for name in listed if name not in names]
+    if lacking:
+        return False, f"missing {', '.join(lacking)}"
+    helpers = sorted(name for name in names if name.endswith(".py") and name not in listed)
+    beyond = f", and helpers {', '.join(helpers)}" if helpers else ""
+    return True, f"the {len(listed)} listed files{beyond}"
+
+
+def print_table(rows):
+    headers = ("check", "result", "figure", "time")
+    cells = [headers] + [(title, status, figure, f"{seconds:.1f} s" if seconds is not None else "")
+                         for title, status, figure, seconds in rows]
+    widths = [max(len(row[i]) for row in cells) for i in range(3)]
+    for row in cells:
+        print("  ".join(cell.ljust(width) for cell, width in zip(row, widths)) + "  " + row[3].rjust(7))
+
+
+def check(zip_path, quick):
+    """Unpack the zip into an empty folder, run every check there, print the table; exit code."""
+    if not os.path.isfile(zip_path):
+        raise ValueError(f"no zip at {shown(zip_path)}; make it with: python make_submit.py")
+    try:
+        archive = zipfile.ZipFile(zip_path)
+    except zipfile.BadZipFile:
+        raise ValueError(f"{shown(zip_path)} is not a zip file") from None
+    start = time.perf_counter()
+    with archive, tempfile.TemporaryDirectory(prefix="submit-check-") as folder:
+        folder = os.path.realpath(folder)
+        archive.extractall(folder)
+        names = archive.namelist()
+        made_from = archive.comment.decode(errors="replace")
+        print(f"checking {shown(zip_path)} ({len(names)} files{', ' + made_from if made_from else ''}) "
+              "in a fresh temporary folder, one Python process per check")
+        passed, figure = contents_check(names)
+        rows = [("zip contents", "PASS" if passed else "FAIL", figure, None)]
+        steps = check_plan(quick)
+        for number, (title, args, judge) in enumerate(steps, 1):
+            if args is None:
+                print(f"[{number}/{len(steps)}] {title}: skipped (--quick)", flush=True)
+                rows.append((title, "SKIP", "--quick: not trained", None))
+                continue
+            print(f"[{number}/{len(steps)}] {title}", flush=True)
+            check_start = time.perf_counter()
+            figures, reason = run_check(folder, args)
+            passed, figure = (False, reason) if figures is None else judge(figures)
+            rows.append((title, "PASS" if passed else "FAIL", figure, time.perf_counter() - check_start))
+    print()
+    print_table(rows)
+    failed = [title for title, status, _, _ in rows if status == "FAIL"]
+    skipped = sum(status == "SKIP" for _, status, _, _ in rows)
+    seconds = time.perf_counter() - start
+    if failed:
+        print(f"{len(failed)} of {len(rows)} checks FAILED in {seconds:.0f} s: {', '.join(failed)}")
+        return 1
+    rest = f"; {skipped} skipped: run without --quick for the grader's trainings" if skipped else ""
+    print(f"all {len(rows) - skipped} checks passed in {seconds:.0f} s{rest}")
+    return 0
 
 
 def parse_args(argv):
@@ -173,13 +344,25 @@ def parse_args(argv):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", metavar="ZIP",
                         help="where to write the zip (default: submit.zip in the repository)")
-    return parser.parse_args(argv)
+    parser.add_argument("--check", nargs="?", const=DEFAULT_ZIP, metavar="ZIP",
+                        help="instead of building, check ZIP (default ZIP: submit.zip in the repository)")
+    parser.add_argument("--quick", action="store_true",
+                        help="with --check: skip the grader's trainings of CartPole-v0 and LunarLander-v2 "
+                             "(default: off, they run)")
+    args = parser.parse_args(argv)
+    if args.quick and args.check is None:
+        parser.error("--quick needs --check")
+    if args.out and args.check is not None:
+        parser.error("--out is for building; give the zip to check after --check")
+    return args
 
 
 def main(argv=None, repo=HERE):
     """The command line; `repo` is the repository to zip (the tests give it small ones of their own)."""
     args = parse_args(argv)
     try:
+        if args.check is not None:
+            return check(args.check, args.quick)
         build(repo, args.out or os.path.join(repo, "submit.zip"))
         return 0
     except ValueError as exc:
