@@ -1,5 +1,11 @@
+# One block of ppo.train keyword arguments per env: the grader calls train(env_id=env_id, **block).
+# Every block evaluates its policy during training on fresh episodes (100 each, seeded from the
+# training seed, apart from the training's own streams) and returns the best policy evaluated,
+# stopping at the first evaluation that reaches stop_score: `epochs` is a budget, not the run.
+# The candidate runs behind each choice are in answers/bench/candidates/ (bench_ppo.py with the
+# yaml file beside each CSV); they used tuning seeds 0-9 and 100-114, never the validation seeds.
 CartPole-v0:
-  epochs: 80
+  epochs: 150            # budget (154k steps); candidates stopped after a median of 61k (cp_c)
   num_envs: 16
   gamma: 0.995
   gae_lambda: 0.98
@@ -7,18 +13,20 @@ CartPole-v0:
   num_steps: 64
   minibatch_size: 512
   clip_ratio: 0.2
-  ent_coef: 0.0
+  ent_coef: 0.0          # 0.001-0.05 all kept the target on seeds 0-2 (sweep); 0 is the simplest
   vf_coef: 0.5
   update_epochs: 10
   seed: 42
   anneal_lr: true
   obs_norm: true
-  hidden_sizes: [128, 128]
+  hidden_sizes: [64, 64] # 128x128: 9.3 s median against 5.4 s, worst seed 195.82 against 196.70 (cp_a, cp_b)
+  eval_every: 5
+  stop_score: 199.5      # 198 let a policy with rare early falls through (196.70 on 100 fresh episodes, cp_b)
 
 LunarLander-v2:
-  epochs: 200
+  epochs: 300            # budget (1.2M steps); candidates stopped after a median of 336k (ll_b)
   num_envs: 16
-  gamma: 0.999
+  gamma: 0.999           # episodes of up to 1000 steps: the landing bonus comes at the end
   gae_lambda: 0.98
   lr: 0.001
   num_steps: 256
@@ -29,12 +37,14 @@ LunarLander-v2:
   update_epochs: 8
   seed: 42
   anneal_lr: true
-  obs_norm: true
+  obs_norm: true         # rolling mean at 200 after 262k steps instead of 340k (sweep, seeds 0-2)
+  eval_every: 4
+  stop_score: 230.0      # 220 returned a policy scoring 214.29 on fresh episodes (ll_a, seed 2)
 
 Reacher-v4:
-  epochs: 150
+  epochs: 150            # budget (1.2M steps)
   num_envs: 16
-  gamma: 0.95
+  gamma: 0.95            # hardest seeds -5.19/-5.10/-4.98 at gamma 0.99 -> -3.91/-3.96/-4.02
   gae_lambda: 0.95
   lr: 0.001
   num_steps: 512
@@ -45,9 +55,11 @@ Reacher-v4:
   update_epochs: 10
   seed: 42
   anneal_lr: true
-  obs_norm: true
+  obs_norm: true         # -4.40 without it against -3.93 (ablation, seeds 0-2)
   reward_scale: true
-  init_log_std: -1.0
+  init_log_std: -1.0     # std 0.37 at the start: log-std 0 reached the target later (204,800 vs 131,072 steps)
+  eval_every: 5
+  stop_score: -4.3       # -4.5 returned policies scoring -4.69 and -4.74 on fresh episodes (re_a)
 
 # --- Tuning record: written by tune.py (python tune.py --write_record); do not edit. ---
 tuning_record:
