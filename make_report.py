@@ -605,9 +605,10 @@ def section_analysis(report, record):
                "one-factor sweeps (3 training seeds per value, 100 evaluation episodes per seed) and the seed "
                "benchmarks. The sweeps ran around the blocks as they were at commit " + EARLIER_COMMIT + ", which "
                "trained for all their epochs and returned the last policy, on unpinned CPU code paths; the final "
-               "blocks differ from those only by the evaluation during training (eval_every, stop_score and a "
-               "larger epochs budget), so the sweeps compare settings with each other and with that earlier "
-               "block, and their 'final block' rows are that block. The environments differ in: " +
+               "blocks add the evaluation during training (eval_every, stop_score, epochs as a budget) and "
+               "CartPole's block has 64x64 hidden layers instead of 128x128. So the sweeps compare settings with "
+               "each other and with that earlier block, and their 'final block' rows are that block. The "
+               "environments differ in: " +
                "; ".join(f"**{env}**: {facts}" for env, facts in ENV_FACTS.items()) + ". " + policy_sentence(facts)
                + " So the trained CartPole policy is still far from deterministic in the states it visits: many "
                "policies reach 200; the LunarLander policy is half-way to deterministic; the Reacher policy ends "
