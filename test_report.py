@@ -1,4 +1,6 @@
 """Tests of make_report.py's own arithmetic, against independent references."""
+import re
+
 import numpy as np
 import pytest
 import torch
@@ -22,8 +24,8 @@ def test_sweep_values_sorted_numbers_and_first_seen_words():
 def test_sized_table_widths_follow_longest_cells_and_sum_to_100():
     html = ("<table><tr><th>a</th><th>b</th></tr>"
             f"<tr><td>1</td><td>{'x' * 100}</td></tr></table>")
-    out = make_report.re.sub(r"<table>.*?</table>", make_report._sized_table, html, flags=make_report.re.S)
-    widths = [int(w) for w in make_report.re.findall(r'width="(\d+)%"', out)]
+    out = re.sub(r"<table>.*?</table>", make_report._sized_table, html, flags=re.S)
+    widths = [int(w) for w in re.findall(r'width="(\d+)%"', out)]
     assert len(widths) == 2 and widths[1] > 5 * widths[0] and abs(sum(widths) - 100) <= 1
 
 
