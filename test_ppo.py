@@ -9,6 +9,7 @@ code's own earlier output.
 import argparse
 import copy
 import math
+import os
 import subprocess
 import sys
 
@@ -20,6 +21,8 @@ import yaml
 
 import ppo
 from models import ActorCritic, ContinuousActorCritic
+
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 # --- GAE -------------------------------------------------------------------------------------
@@ -369,8 +372,9 @@ def test_tune_two_workers_share_one_sqlite_study(tmp_path):
     config = tmp_path / "hyperparameters.yaml"
     config.write_text(open(ppo.DEFAULT_CONFIG).read())
     storage = f"sqlite:///{tmp_path / 'study.db'}"
-    out = subprocess.run([sys.executable, "tune.py", "--env_id", "CartPole-v0", "--num_trials", "2",
-                          "--jobs", "2", "--seeds", "0", "--budget", "1024", "--storage", storage,
+    # tune.py by its own path, so the test passes whatever directory pytest starts in.
+    out = subprocess.run([sys.executable, os.path.join(HERE, "tune.py"), "--env_id", "CartPole-v0",
+                          "--num_trials", "2", "--jobs", "2", "--seeds", "0", "--budget", "1024", "--storage", storage,
                           "--config", str(config)], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     import optuna
