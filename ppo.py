@@ -14,6 +14,7 @@ import argparse
 import collections
 import copy
 import inspect
+import math
 import os
 import random
 import sys
@@ -302,7 +303,7 @@ def train(
                 optimizer.step()
                 for name, term in terms.items():
                     stats[name].append(term.item())
-            if target_kl is not None and np.mean(stats["approx_kl"][-(batch_size // minibatch_size):]) > target_kl:
+            if target_kl is not None and np.mean(stats["approx_kl"][-math.ceil(batch_size / minibatch_size):]) > target_kl:
                 break
         # Statistics change between iterations only, so stored log-probs match the update's.
         policy.update_obs_norm(b_states)

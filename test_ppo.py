@@ -313,6 +313,24 @@ def test_evaluation_leaves_the_training_streams_and_mode_alone():
     assert np.array_equal(first, ppo.Evaluator("CartPole-v0", 4, seed=5)(policy))
 
 
+
+def test_target_kl_averages_every_minibatch_of_the_epoch(monkeypatch):
+    # 10 transitions in minibatches of 4 are 3 minibatches (4, 4, 2). Their approx-KL is scripted
+    # as 3.0, 0.1, 0.1: the epoch's mean 1.07 exceeds target_kl = 1, so the second epoch must not
+    # run; the mean of only the last two (0.1) would let it.
+    scripted = iter([3.0, 0.1, 0.1] * 2)
+    calls = []
+    real_terms = ppo.ppo_loss_terms
+
+    def terms_with_scripted_kl(*args):
+        calls.append(1)
+        return {**real_terms(*args), "approx_kl": torch.tensor(next(scripted))}
+
+    monkeypatch.setattr(ppo, "ppo_loss_terms", terms_with_scripted_kl)
+    ppo.train(env_id="CartPole-v0", epochs=1, num_envs=1, num_steps=10, minibatch_size=4, update_epochs=2,
+              target_kl=1.0, seed=0, save_dir=None, progress=False)
+    assert len(calls) == 3
+
 # --- saving, loading and the command line ----------------------------------------------------
 
 def test_saved_model_loads_with_plain_torch_load(tmp_path):
