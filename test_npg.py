@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import npg_utils as utils
-from train_npg import HORIZON, sample, sample_actions, train
+from train_npg import HORIZON, policy_actor, sample, sample_actions, train
 
 D = utils.NUM_FEATURES
 # The handout prescribes CartPole-v0; gymnasium's advice to move to v1 does not apply.
@@ -268,6 +268,17 @@ def test_sample_actions_follows_the_probabilities():
     actions = sample_actions(np.tile([0.2, 0.3, 0.5], (20000, 1)))
     np.testing.assert_allclose(np.bincount(actions, minlength=3) / 20000, [0.2, 0.3, 0.5],
                                atol=0.015)
+
+
+def test_policy_actor_draws_from_every_action_of_the_env():
+    # An env with 3 actions: the GIF's actor must draw all 3, with pi_theta's probabilities.
+    rng = np.random.RandomState(5)
+    theta, state = rng.normal(size=(D, 1)), random_state(rng)
+    expected = [math.exp(log_policy(theta, utils.extract_features(state, 3), a)) for a in range(3)]
+    act = policy_actor(theta, 3)
+    np.random.seed(6)
+    counts = np.bincount([act(state) for _ in range(6000)], minlength=3)
+    np.testing.assert_allclose(counts / 6000, expected, atol=0.03)
 
 
 def test_train_is_reproducible_for_a_fixed_seed():

@@ -73,6 +73,14 @@ def sample_actions(probs):
     return np.minimum((np.cumsum(probs, axis=1) < u).sum(axis=1), probs.shape[1] - 1)
 
 
+def policy_actor(theta, num_actions):
+    """act(state) -> an action drawn from pi_theta(. | state), for one state at a time."""
+    def act(state):
+        probs = utils.compute_action_distribution(theta, utils.extract_features(state, num_actions))
+        return int(sample_actions(probs)[0])
+    return act
+
+
 def sample(theta, env, N):
     """Roll out N trajectories of pi_theta, each until termination or HORIZON steps.
 
@@ -252,16 +260,14 @@ def run_eval(args):
         fail(f"{os.path.relpath(THETA_PATH)} holds shape {theta.shape}, expected "
              f"({utils.NUM_FEATURES}, 1); run `python train_npg.py` again")
     np.random.seed(args.seed)
-    _, total_rewards = sample(theta, gym.make(ENV_ID), EVAL_EPISODES)
+    env = gym.make(ENV_ID)
+    _, total_rewards = sample(theta, env, EVAL_EPISODES)
     totals = [np.sum(r) for r in total_rewards]
     verdict = "PASS" if np.mean(totals) > TARGET else "FAIL"
     print(f"{os.path.relpath(THETA_PATH)} on {EVAL_EPISODES} fresh {ENV_ID} episodes: "
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
     if args.record:
-        def act(state):
-            probs = utils.compute_action_distribution(theta, utils.extract_features(state, 2))
-            return int(sample_actions(probs)[0])
-        total = record_gif(ENV_ID, act, args.record, seed=args.seed)
+        total = record_gif(ENV_ID, policy_actor(theta, env.action_space.n), args.record, seed=args.seed)
         print(f"recorded one episode (total reward {total:.0f}) to {args.record}")
 
 
