@@ -4,6 +4,7 @@ Both classes share one interface:
 
     action_value(state, action=None) -> (action, log_prob, entropy, value)
     value(state) -> value
+    sizes() -> (state size, number of actions or action dimensions, discrete?)
 
 | tensor    | batched shape            | single-state shape |
 |-----------|--------------------------|--------------------|
@@ -97,6 +98,13 @@ class _ActorCriticBase(nn.Module):
         self.obs_norm = ObservationNormalizer((state_dim,)) if obs_norm else nn.Identity()
         self.critic = mlp(state_dim, 1, hidden_sizes, out_std=1.0)
 
+    def sizes(self):
+        """(state size, number of actions or action dimensions, discrete?) the policy was built for.
+
+        Read off the layers, so that models saved before this method existed answer as well.
+        """
+        return self.critic[0].in_features, self.action_size(), self.discrete
+
     def update_obs_norm(self, states):
         """Fold a batch of raw states (n, state_dim) into the normalisation statistics."""
         if isinstance(self.obs_norm, ObservationNormalizer):
@@ -122,9 +130,14 @@ class ActorCritic(_ActorCriticBase):
     building a torch.distributions object costs more than the network on every env step.
     """
 
+    discrete = True
+
     def __init__(self, state_dim, action_dim, hidden_sizes=(64, 64), obs_norm=False):
         super().__init__(state_dim, hidden_sizes, obs_norm)
         self.actor = mlp(state_dim, action_dim, hidden_sizes, out_std=0.01)
+
+    def action_size(self):
+        return self.actor[-1].out_features
 
     def distribution(self, x):
         return torch.log_softmax(self.actor(x), dim=-1)
@@ -145,6 +158,8 @@ class ContinuousActorCritic(_ActorCriticBase):
     shared by all states. Log-probabilities and entropies are summed over action dimensions.
     """
 
+    discrete = False
+
     def __init__(self, state_dim, action_dim, hidden_sizes=(64, 64), obs_norm=False,
                  init_log_std=0.0, action_low=-1.0, action_high=1.0):
         super().__init__(state_dim, hidden_sizes, obs_norm)
@@ -152,6 +167,9 @@ class ContinuousActorCritic(_ActorCriticBase):
         self.log_std = nn.Parameter(torch.full((action_dim,), float(init_log_std)))
         self.register_buffer("action_low", torch.as_tensor(action_low, dtype=torch.float32).expand(action_dim).clone())
         self.register_buffer("action_high", torch.as_tensor(action_high, dtype=torch.float32).expand(action_dim).clone())
+
+    def action_size(self):
+        return self.log_std.numel()
 
     def distribution(self, x):
         return self.actor_mean(x), self.log_std

@@ -16,9 +16,13 @@ import copy
 import inspect
 import math
 import os
+import pickle
 import random
+import re
 import sys
 import time
+import warnings
+import zipfile
 
 import gymnasium as gym
 import numpy as np
@@ -33,6 +37,7 @@ from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
+DEFAULT_OUT = "learned_policy"  # the handout's folder of <env>/model.pt, relative to the working directory
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
 EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
 
@@ -125,6 +130,29 @@ def make_policy(env, hidden_sizes=(64, 64), obs_norm=False, init_log_std=0.0):
         return ActorCritic(state_dim, int(act_space.n), hidden_sizes, obs_norm)
     return ContinuousActorCritic(state_dim, act_space.shape[0], hidden_sizes, obs_norm,
                                  init_log_std, act_space.low, act_space.high)
+
+
+def space_sizes(observation_space, action_space):
+    """(state size, number of actions or action dimensions, discrete?) of an env's spaces,
+    in the form of `ActorCritic.sizes()`."""
+    discrete = isinstance(action_space, gym.spaces.Discrete)
+    actions = int(action_space.n) if discrete else int(np.prod(action_space.shape))
+    return int(np.prod(observation_space.shape)), actions, discrete
+
+
+def sizes_text(state_size, actions, discrete):
+    return f"a state of size {state_size} and {actions} {'discrete actions' if discrete else 'action dimensions'}"
+
+
+def check_fits(model, env, what="the model"):
+    """ValueError naming both shapes if `model` was made for other spaces than `env`'s."""
+    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
+        return  # a policy of someone else's making: nothing to read its sizes from
+    wanted = space_sizes(env.observation_space, env.action_space)
+    if model.sizes() != wanted:
+        name = env.spec.id if env.spec is not None else "the env"
+        raise ValueError(f"{what} is a policy for {sizes_text(*model.sizes())}, while {name} has "
+                         f"{sizes_text(*wanted)}: it was trained on another env")
 
 
 def explained_variance(predicted, target):
@@ -466,18 +494,49 @@ def episode_returns(model, env, num_ep=100):
 
 
 def val(model, env, num_ep=100):
-    """Average total reward of `model` over num_ep episodes of `env`."""
+    """Average total reward of `model` over num_ep episodes of `env`.
+
+    ValueError, naming both shapes, if the model was made for another env's spaces.
+    """
+    check_fits(model, env)
     return float(episode_returns(model, env, num_ep).mean())
 
 
-def load_model(path):
-    """Load a model saved by `train`; a missing or unreadable file raises ValueError."""
+def load_model(path, env_id=None):
+    """Load a model saved by `train`, in eval mode.
+
+    Raises ValueError with one line that says what the file is, if it is not such a model:
+    missing, not a torch save, cut short, holding something else than this project's policies,
+    or (with env_id) a policy for another env's state and action sizes.
+    """
     if not os.path.isfile(path):
         raise ValueError(f"no model at {path}")
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head != b"PK\x03\x04":  # torch.save writes a zip archive
+        kind = "a plain Python pickle" if head[:1] == b"\x80" else "neither a torch archive nor a pickle"
+        raise ValueError(f"{path} is not a model saved by torch.save: it is {kind}")
+    if not zipfile.is_zipfile(path):
+        raise ValueError(f"{path} is cut short or damaged: {os.path.getsize(path):,} bytes of a torch "
+                         "archive without its end")
     try:
-        model = torch.load(path)
-    except Exception as exc:  # a truncated or foreign file: say which, not a traceback
-        raise ValueError(f"cannot load {path}: {exc.__class__.__name__}: {str(exc).splitlines()[0]}") from None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # torch's notes on pickle protocols are not the user's concern
+            model = torch.load(path)
+    except pickle.UnpicklingError as exc:
+        # torch's weights_only unpickler refuses any class not registered in models.py.
+        refused = re.search(r"GLOBAL ([\w.]+)", str(exc))
+        what = refused.group(1) if refused else "objects of other classes"
+        raise ValueError(f"{path} holds {what}, not one of this project's policies; only models that "
+                         "ppo.py saved are loaded") from None
+    except (RuntimeError, OSError, EOFError) as exc:  # a damaged archive
+        raise ValueError(f"{path} is damaged: {exc.__class__.__name__}: {str(exc).splitlines()[0]}") from None
+    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
+        raise ValueError(f"{path} holds a {type(model).__name__}, not a whole policy as ppo.py saves one")
+    if env_id is not None:
+        probe = gym.make(env_id)
+        check_fits(model, probe, what=path)
+        probe.close()
     model.eval()
     return model
 
@@ -569,7 +628,7 @@ def parse_args(argv):
     parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
                         help="gymnasium env id (CartPole-v0, LunarLander-v2, Reacher-v4)")
     parser.add_argument("--config", default=DEFAULT_CONFIG, help="yaml file with one block per env id")
-    parser.add_argument("--out", default="learned_policy", help="folder for <env>/model.pt, metrics.csv, plot")
+    parser.add_argument("--out", default=DEFAULT_OUT, help="folder for <env>/model.pt, metrics.csv, plot")
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
@@ -589,8 +648,17 @@ def evaluation_seeds(seed, episodes):
     return seeds
 
 
+def training_command(args):
+    """The command that trains the model `--eval` looks for."""
+    out = "" if args.out == DEFAULT_OUT else f" --out {args.out}"
+    return f"python ppo.py --env {args.env}{out}"
+
+
 def run_evaluation(args):
-    model = load_model(os.path.join(args.out, args.env, "model.pt"))
+    try:
+        model = load_model(os.path.join(args.out, args.env, "model.pt"), args.env)
+    except ValueError as exc:
+        raise ValueError(f"{exc}; to train one: {training_command(args)}") from None
     envs = [gym.make(args.env) for _ in range(args.episodes)]
     totals, _, timed_out = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
     for env in envs:
@@ -626,10 +694,7 @@ def main(argv=None):
         check_env_id(args.env)
         return run_evaluation(args) if args.eval else run_training(args)
     except ValueError as exc:
-        message = str(exc)
-        if args.eval and message.startswith("no model at"):
-            message += f"; train it first: python ppo.py --env {args.env}"
-        fail(message)
+        fail(str(exc))
     except KeyboardInterrupt:
         fail("interrupted; nothing was saved for this run", code=130)
 

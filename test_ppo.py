@@ -8,8 +8,10 @@ code's own earlier output.
 """
 import argparse
 import copy
+import io
 import math
 import os
+import pickle
 import subprocess
 import sys
 
@@ -369,7 +371,7 @@ def run_cli(capsys, *argv):
     ("LunarLander-v2: {lr: 0.1}\n", ["--env", "CartPole-v0"], "no block for CartPole-v0"),
     ("CartPole-v0: {lr: 0.1\n", ["--env", "CartPole-v0"], "not valid YAML"),
     ("CartPole-v0: {learning_rate: 0.1}\n", ["--env", "CartPole-v0"], "unknown hyperparameter"),
-    (None, ["--env", "CartPole-v0", "--eval"], "train it first"),
+    (None, ["--env", "CartPole-v0", "--eval"], "to train one: python ppo.py --env CartPole-v0 --out "),
 ])
 def test_cli_errors_are_one_line(tmp_path, capsys, setup, argv, message):
     config = tmp_path / "hyps.yaml"
@@ -383,6 +385,54 @@ def test_cli_rejects_bad_flag_values(capsys):
     code, err = run_cli(capsys, "--lr", "fast")
     assert code == 2 and "--lr" in err
 
+
+
+@pytest.fixture(scope="module")
+def lunar_model(tmp_path_factory):
+    """A LunarLander-v2 model (state of size 8, 4 actions) as ppo.py saves one."""
+    folder = tmp_path_factory.mktemp("models")
+    ppo.train(env_id="LunarLander-v2", epochs=1, num_envs=1, num_steps=16, minibatch_size=16, seed=0,
+              save_dir=str(folder), progress=False)
+    return folder / "LunarLander-v2" / "model.pt"
+
+
+def model_file_bytes(kind, lunar_model):
+    if kind == "random bytes":
+        return np.random.default_rng(0).bytes(100)
+    if kind == "truncated":
+        return lunar_model.read_bytes()[:5000]
+    if kind == "foreign pickle":
+        return pickle.dumps({"weights": [0.5, 1.5]})
+    if kind == "foreign torch save":
+        buffer = io.BytesIO()
+        torch.save(torch.nn.Bilinear(2, 2, 2), buffer)
+        return buffer.getvalue()
+    return lunar_model.read_bytes()  # a good model, for another env
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("random bytes", "is not a model saved by torch.save: it is neither a torch archive nor a pickle"),
+    ("truncated", "is cut short or damaged: 5,000 bytes"),
+    ("foreign pickle", "is not a model saved by torch.save: it is a plain Python pickle"),
+    ("foreign torch save", "holds torch.nn.modules.linear.Bilinear, not one of this project's policies"),
+    ("other env", "is a policy for a state of size 8 and 4 discrete actions, while CartPole-v0 has a state "
+                  "of size 4 and 2 discrete actions"),
+])
+def test_unusable_model_files_get_one_line_errors(tmp_path, capsys, lunar_model, kind, message):
+    path = tmp_path / "CartPole-v0" / "model.pt"
+    path.parent.mkdir()
+    path.write_bytes(model_file_bytes(kind, lunar_model))
+    with pytest.raises(ValueError, match=message):
+        ppo.load_model(str(path), "CartPole-v0")
+    code, err = run_cli(capsys, "--env", "CartPole-v0", "--eval", "--out", str(tmp_path))
+    assert code == 2 and message in err and len(err.splitlines()) == 1
+    assert f"to train one: python ppo.py --env CartPole-v0 --out {tmp_path}" in err
+    assert "weights_only" not in err  # torch's advice to unpickle anything is never passed on
+
+
+def test_val_names_both_shapes_for_a_model_of_another_env(lunar_model):
+    with pytest.raises(ValueError, match="size 8 and 4 discrete actions, while CartPole-v0 has a state of size 4 and 2"):
+        ppo.val(ppo.load_model(str(lunar_model)), gym.make("CartPole-v0"), num_ep=1)
 
 # --- tune.py -------------------------------------------------------------------------------
 
