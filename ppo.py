@@ -592,6 +592,8 @@ assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
 
 def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
     """The `train` keyword arguments of env_id's block; ValueError with advice if unusable."""
+    # Only someone reading the default file can be helped by pointing --config elsewhere.
+    elsewhere = " or pass --config with another file" if os.path.abspath(path) == DEFAULT_CONFIG else ""
     try:
         with open(path) as f:
             config = yaml.safe_load(f)
@@ -600,11 +602,11 @@ def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         line = f" at line {where.line + 1}" if where else ""
-        raise ValueError(f"{path} is not valid YAML{line}; fix the file or pass --config") from None
+        raise ValueError(f"{path} is not valid YAML{line}; fix the file{elsewhere}") from None
     if not isinstance(config, dict) or not isinstance(config.get(env_id), dict):
         blocks = sorted(k for k in (config or {}) if k != RESULTS_KEY) if isinstance(config, dict) else []
         raise ValueError(f"{path} has no block for {env_id} (it has: {', '.join(blocks) or 'none'}); "
-                         f"add one or pass --config")
+                         f"add one{elsewhere}")
     block = dict(config[env_id])
     unknown = sorted(set(block) - set(HYPERPARAMETERS))
     if unknown:

@@ -379,6 +379,23 @@ def test_cli_errors_are_one_line(tmp_path, capsys, setup, argv, message):
     code, err = run_cli(capsys, *argv, "--config", str(config), "--out", str(tmp_path))
     assert code != 0
     assert message in err and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "pass --config" not in err  # it was passed
+
+
+def test_yaml_errors_suggest_another_config_only_for_the_default_file(tmp_path):
+    with pytest.raises(ValueError, match="no block for Acrobot-v1 .*; add one or pass --config with another file"):
+        ppo.load_hyperparameters("Acrobot-v1")
+    chosen = tmp_path / "hyps.yaml"
+    chosen.write_text("CartPole-v0: {lr: 0.1}\n")
+    with pytest.raises(ValueError, match="no block for Acrobot-v1 .*; add one$"):
+        ppo.load_hyperparameters("Acrobot-v1", str(chosen))
+
+
+def test_cli_names_the_size_that_is_wrong(tmp_path, capsys):
+    config = tmp_path / "hyps.yaml"
+    config.write_text("CartPole-v0: {epochs: 1}\n")
+    code, err = run_cli(capsys, "--num_envs", "0", "--config", str(config), "--out", str(tmp_path))
+    assert code == 2 and err == "error: num_envs must be >= 1, got 0"
 
 
 def test_cli_rejects_bad_flag_values(capsys):
