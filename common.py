@@ -9,6 +9,7 @@ import argparse
 import contextlib
 import csv
 import os
+import subprocess
 import sys
 import tempfile
 import warnings
@@ -47,6 +48,29 @@ def atomic_path(path):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def tracked_by_git(paths):
+    """The paths among `paths` that exist and that git tracks; none where git or a repository is absent."""
+    tracked = []
+    for path in paths:
+        folder, name = os.path.split(os.path.abspath(path))
+        try:
+            found = subprocess.run(["git", "-C", folder, "ls-files", "--error-unmatch", "--", name],
+                                   capture_output=True, timeout=30).returncode == 0
+        except (OSError, subprocess.SubprocessError):
+            found = False
+        if found and os.path.exists(path):
+            tracked.append(path)
+    return tracked
+
+
+def note_overwrite(paths):
+    """Before a run replaces files that git tracks, say so in one line, with the command that restores them."""
+    tracked = [os.path.relpath(path) for path in tracked_by_git(paths)]
+    if tracked:
+        print(f"note: this run overwrites {', '.join(tracked)}, which git tracks; to get the committed "
+              f"files back: git checkout -- {' '.join(tracked)}", flush=True)
 
 
 def write_csv(path, rows):

@@ -31,13 +31,14 @@ import torch.nn as nn
 import yaml
 from tqdm import tqdm
 
-from common import atomic_path, fail, plot_curve, positive_int, record_gif, write_csv
+from common import atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
 DEFAULT_OUT = "learned_policy"  # the handout's folder of <env>/model.pt, relative to the working directory
+RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a training run writes to <out>/<env>/
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
 EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
 
@@ -469,10 +470,11 @@ def save_model(policy, path):
 
 
 def save_run(policy, history, folder, env_id):
-    """model.pt, metrics.csv and learning_curve.png of one training run."""
-    save_model(policy, os.path.join(folder, "model.pt"))
-    write_csv(os.path.join(folder, "metrics.csv"), history)
-    plot_curve([m["mean_return"] for m in history], os.path.join(folder, "learning_curve.png"),
+    """The RUN_FILES of one training run."""
+    model_file, metrics_file, curve_file = (os.path.join(folder, name) for name in RUN_FILES)
+    save_model(policy, model_file)
+    write_csv(metrics_file, history)
+    plot_curve([m["mean_return"] for m in history], curve_file,
                title=f"PPO on {env_id}", xlabel="training iteration",
                ylabel="mean return (last 100 episodes)", target=TARGETS.get(env_id))
 
@@ -630,7 +632,10 @@ def parse_args(argv):
     parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
                         help="gymnasium env id (CartPole-v0, LunarLander-v2, Reacher-v4)")
     parser.add_argument("--config", default=DEFAULT_CONFIG, help="yaml file with one block per env id")
-    parser.add_argument("--out", default=DEFAULT_OUT, help="folder for <env>/model.pt, metrics.csv, plot")
+    parser.add_argument("--out", default=DEFAULT_OUT,
+                        help="folder of <env>/model.pt, metrics.csv and learning_curve.png; training writes "
+                             "there, so by default it replaces the committed model (the handout's place, where "
+                             "the grader's train saves too)")
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
@@ -679,11 +684,12 @@ def run_evaluation(args):
 def run_training(args):
     hyps = load_hyperparameters(args.env, args.config)
     hyps.update({name: getattr(args, name) for name in HYPERPARAMETERS if hasattr(args, name)})
+    folder = os.path.join(args.out, args.env)
+    note_overwrite([os.path.join(folder, name) for name in RUN_FILES])
     start = time.perf_counter()
     policy = train(env_id=args.env, save_dir=args.out, progress=not args.no_progress, **hyps)
     seconds = time.perf_counter() - start
     final = policy.history[-1]
-    folder = os.path.join(args.out, args.env)
     print(f"trained {args.env} in {seconds:.1f} s ({final['env_steps']} env steps); "
           f"last mean return {final['mean_return']:.1f}; saved {folder}/model.pt, metrics.csv, "
           f"learning_curve.png; evaluate with: python ppo.py --env {args.env} --eval")

@@ -1,5 +1,7 @@
 """Tests of common.py's shared helpers."""
-from common import read_csv, write_csv
+import subprocess
+
+from common import read_csv, tracked_by_git, write_csv
 
 
 def test_csv_cells_come_back_with_their_written_types(tmp_path):
@@ -11,3 +13,18 @@ def test_csv_cells_come_back_with_their_written_types(tmp_path):
     expected = [{**r, "value": 0.25 if r["value"] == "0.25" else r["value"]} for r in rows]
     assert back == expected
     assert [type(v) for v in back[0].values()] == [int, float, int, bool, str, type(None)]
+
+
+def test_tracked_by_git_names_only_existing_tracked_files(tmp_path):
+    outside = tmp_path / "outside.txt"
+    outside.write_text("no repository here")
+    assert tracked_by_git([str(outside), str(tmp_path / "missing.txt")]) == []
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    for name in ("tracked.txt", "untracked.txt", "deleted.txt"):
+        (repo / name).write_text(name)
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    subprocess.run(["git", "-C", str(repo), "add", "tracked.txt", "deleted.txt"], check=True)
+    (repo / "deleted.txt").unlink()  # tracked, but nothing left to overwrite
+    paths = [str(repo / name) for name in ("tracked.txt", "untracked.txt", "deleted.txt")]
+    assert tracked_by_git(paths) == [str(repo / "tracked.txt")]

@@ -32,8 +32,8 @@ from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    atomic_path, fail, nonnegative_int, plot_curve, positive_float, positive_int, record_gif,
-    seed_list, write_csv)
+    atomic_path, fail, nonnegative_int, note_overwrite, plot_curve, positive_float, positive_int,
+    record_gif, seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
@@ -203,6 +203,7 @@ def parse_args():
 
 
 def run_training(args):
+    note_overwrite([THETA_PATH, REWARDS_PATH, CURVE_PATH])
     np.random.seed(args.seed)
     episode_rewards, etas = [], []
     with tqdm(total=args.T, desc="NPG", unit="iter") as bar:
@@ -227,6 +228,7 @@ def run_training(args):
 
 
 def run_seeds(args):
+    note_overwrite([SEEDS_PATH])
     rows, firsts, finals = [], [], []
     with tqdm(total=len(args.seeds) * args.T, desc="NPG seeds", unit="iter") as bar:
         for seed in args.seeds:
