@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
-from common import positive_int  # noqa: E402
+from common import HelpFormatter, positive_int  # noqa: E402
 from train_npg import ENV_ID, HORIZON, npg_iterations  # noqa: E402
 
 SETTING = dict(N=100, T=20, delta=0.01, lamb=1e-3)
@@ -75,7 +75,8 @@ def main():
     parser = argparse.ArgumentParser(
         description="Wall time of the default NPG training (N=100, T=20, delta=0.01, seed "
                     "1234) with train_npg's lockstep sampler and with the starter's "
-                    "one-env-at-a-time sampler, their ratio, and each one's final reward.")
+                    "one-env-at-a-time sampler, their ratio, and each one's final reward.",
+        formatter_class=HelpFormatter)
     parser.add_argument("--repeats", type=positive_int, default=3,
                         help="runs of each variant; the median wall time is reported "
                              "(default: 3)")

@@ -18,7 +18,7 @@ import statistics
 import subprocess
 import sys
 
-from common import positive_int
+from common import HelpFormatter, positive_int
 from experiments import HERE, STAND_IN_CPUS, fingerprints_in_subprocess
 
 TIMED = """
@@ -79,7 +79,7 @@ def cost(repeats):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--repeats", type=positive_int, default=3, help="timing repeats (median)")
     parser.add_argument("--part", choices=["effect", "cost", "both"], default="both",
                         help="which part to run")

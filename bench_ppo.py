@@ -16,7 +16,7 @@ import statistics
 import sys
 
 import ppo
-from common import fail, parse_seeds, positive_int, write_csv
+from common import HelpFormatter, fail, parse_seeds, positive_int, write_csv
 from experiments import VALIDATION_SEEDS, raw_env_rate, run_seed, summarize
 
 
@@ -76,19 +76,22 @@ def bench_throughput(env_id, config, iterations, repeats):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(ppo.TARGETS))
-    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml")
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter)
+    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(ppo.TARGETS),
+                        help="env whose committed block is benchmarked")
+    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
+                        help="hyperparameters yaml (default: hyperparameters.yaml beside bench_ppo.py)")
     parser.add_argument("--seeds", default=VALIDATION_SEEDS,
                         help=f"training seeds, e.g. 0-9 or 1,3,5 (default: the validation seeds {VALIDATION_SEEDS}, "
                              "which no tuning used)")
-    parser.add_argument("--csv", help="write the per-seed rows to this CSV file")
+    parser.add_argument("--csv", help="write the per-seed rows to this CSV file (default: print them only)")
     parser.add_argument("--throughput", action="store_true",
                         help="measure training steps/s against the env-only rate instead")
     parser.add_argument("--iterations", type=positive_int, default=8, help="iterations per throughput run")
     parser.add_argument("--repeats", type=positive_int, default=3, help="throughput repeats (median)")
     parser.add_argument("--record", nargs="?", const=True, metavar="STORAGE",
-                        help="add the seeds' runs to the Optuna study as one trial (default storage: tune.db)")
+                        help="add the seeds' runs to the Optuna study as one trial, in STORAGE if given, "
+                             "else in tune.db (default: not recorded)")
     args = parser.parse_args(argv)
     try:
         config = ppo.load_hyperparameters(args.env, args.config)

@@ -174,6 +174,21 @@ def seed_list(text):
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """--help that shows every option's default: "(default: X)" is added to each option that takes
+    a value, unless its help says in words what happens without it ("(default: no GIF)"); a
+    required option says so. The description and epilog keep their line breaks, so a script's
+    docstring reads as written."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.required:
+            return text + " (required)"
+        if "(default" in text or action.default in (None, argparse.SUPPRESS) or action.nargs == 0:
+            return text
+        return text + " (default: %(default)s)"
+
+
 def fail(message, code=2):
     """End a script with a one-line error instead of a traceback."""
     print(f"error: {message}", file=sys.stderr)

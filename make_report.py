@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 import ppo
-from common import atomic_path, plt, read_csv, save_figure
+from common import HelpFormatter, atomic_path, plt, read_csv, save_figure
 from experiments import first_reaching, summarize
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -805,7 +805,8 @@ def write_pdf(markdown_text, path, widths=None):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    summary, details = __doc__.split("\n\n", 1)
+    parser = argparse.ArgumentParser(description=summary, epilog=details, formatter_class=HelpFormatter)
     parser.parse_args(argv)
     text, widths = build_markdown()
     md_path = os.path.join(ANSWERS, "answers.md")

@@ -31,7 +31,7 @@ import torch.nn as nn
 import yaml
 from tqdm import tqdm
 
-from common import atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv
+from common import HelpFormatter, atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
@@ -625,13 +625,34 @@ def evaluation_summary(env_id, totals):
             f"min {totals.min():.2f}{verdict}")
 
 
+def block_values(env_id, config):
+    """(heading, {flag: what it overrides}) for --help: each flag's value in env_id's block, or
+    train's default where the block leaves it out."""
+    defaults = inspect.signature(train).parameters
+    try:
+        block = load_hyperparameters(env_id, config)
+        heading = (f"hyperparameters: each flag overrides one value of the {env_id} block of "
+                   f"{os.path.relpath(config)} (--env X --help shows X's)")
+    except ValueError as exc:
+        block, heading = {}, f"hyperparameters (the {env_id} block is unusable: {exc})"
+    now = {name: f"{env_id} block: {block[name]}" if name in block else f"train's default: {defaults[name].default}"
+           for name in HYPERPARAMETERS}
+    return heading, now
+
+
 def parse_args(argv):
-    parser = argparse.ArgumentParser(
-        description="Train PPO on an env with its block of hyperparameters.yaml, or evaluate a saved model.",
-        epilog="Any hyperparameter flag overrides that one value of the yaml block, e.g. --lr 1e-3.")
-    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
+    # --env and --config come first: the help of the hyperparameter flags shows that block's values.
+    choice = argparse.ArgumentParser(add_help=False, formatter_class=HelpFormatter)
+    choice.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
                         help="gymnasium env id (CartPole-v0, LunarLander-v2, Reacher-v4)")
-    parser.add_argument("--config", default=DEFAULT_CONFIG, help="yaml file with one block per env id")
+    choice.add_argument("--config", default=DEFAULT_CONFIG,
+                        help="yaml file with one block per env id (default: hyperparameters.yaml beside ppo.py)")
+    chosen, _ = choice.parse_known_args(argv)
+    heading, now = block_values(chosen.env, chosen.config)
+
+    summary, usage, examples, _ = __doc__.split("\n\n", 3)
+    parser = argparse.ArgumentParser(description=summary, epilog=f"{usage}\n\n{examples}", parents=[choice],
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--out", default=DEFAULT_OUT,
                         help="folder of <env>/model.pt, metrics.csv and learning_curve.png; training writes "
                              "there, so by default it replaces the committed model (the handout's place, where "
@@ -639,12 +660,15 @@ def parse_args(argv):
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
-    parser.add_argument("--eval_seed", type=int, default=2025, help="seed of the evaluation episodes")
-    parser.add_argument("--record", metavar="PATH", help="with --eval: also save one episode as a GIF at PATH")
-    parser.add_argument("--no_progress", action="store_true", help="hide the progress bar")
-    group = parser.add_argument_group("hyperparameters (override the yaml block)")
+    parser.add_argument("--eval_seed", type=int, default=2025,
+                        help="seed of the evaluation episodes, and the reset seed of the --record episode")
+    parser.add_argument("--record", metavar="PATH",
+                        help="with --eval: also save one whole episode as a GIF at PATH (default: no GIF)")
+    parser.add_argument("--no_progress", action="store_true", help="no progress bar or progress lines")
+    group = parser.add_argument_group(heading.replace("%", "%%"))
     for name, (kind, help_text) in HYPERPARAMETERS.items():
-        group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS, help=help_text)
+        group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS,
+                           help=f"{help_text} ({now[name]})".replace("%", "%%"))
     return parser.parse_args(argv)
 
 

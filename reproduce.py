@@ -46,7 +46,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=summary, epilog=details,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--only", choices=list(STEPS), action="append",
-                        help=f"run only this part (repeatable); default: {', '.join(DEFAULT_PARTS)}, in order")
+                        help=f"run only this part (repeatable) (default: {', '.join(DEFAULT_PARTS)}, in order)")
     args = parser.parse_args(argv)
     parts = args.only or DEFAULT_PARTS
     commands = [command for part in parts for command in STEPS[part]]

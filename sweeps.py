@@ -18,7 +18,7 @@ import yaml
 
 import ppo
 import tune
-from common import fail, parse_seeds, read_csv, write_csv
+from common import HelpFormatter, fail, parse_seeds, read_csv, write_csv
 from experiments import run_seed
 
 SWEEP_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "answers", "sweeps")
@@ -64,15 +64,19 @@ def read_rows(path):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--env", "--env_id", dest="env", required=True, choices=sorted(ppo.TARGETS))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter)
+    parser.add_argument("--env", "--env_id", dest="env", required=True, choices=sorted(ppo.TARGETS),
+                        help="env whose committed block the sweep starts from")
     parser.add_argument("--param", required=True, choices=sorted(ppo.HYPERPARAMETERS),
                         help="the hyperparameter to vary")
     parser.add_argument("--values", nargs="+", required=True, help="values to try (yaml syntax: 0.01, true)")
     parser.add_argument("--seeds", default="0-2", help="training seeds, e.g. 0-2")
-    parser.add_argument("--storage", default=tune.DEFAULT_STORAGE, help="Optuna storage of the tuning record")
-    parser.add_argument("--out", default=SWEEP_DIR, help="folder of the sweep CSVs")
-    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml (blocks and record)")
+    parser.add_argument("--storage", default=tune.DEFAULT_STORAGE,
+                        help="Optuna storage of the tuning record (default: sqlite:///tune.db beside tune.py)")
+    parser.add_argument("--out", default=SWEEP_DIR, help="folder of the sweep CSVs (default: answers/sweeps/)")
+    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
+                        help="hyperparameters yaml, blocks and record (default: hyperparameters.yaml beside "
+                             "sweeps.py)")
     args = parser.parse_args(argv)
     try:
         values = [yaml.safe_load(v) for v in args.values]

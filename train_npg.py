@@ -32,7 +32,7 @@ from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    atomic_path, fail, nonnegative_int, note_overwrite, plot_curve, positive_float, positive_int,
+    HelpFormatter, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve, positive_float, positive_int,
     record_gif, seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
@@ -175,7 +175,8 @@ def parse_args():
         description="Natural Policy Gradient with random Fourier features on CartPole-v0 "
                     "(handout Section 1). Without --eval or --seeds: trains, saves theta to "
                     "learned_policy/NPG/expert_theta.npy, the per-iteration rewards to "
-                    "learned_policy/NPG/rewards.csv and the curve to answers/npg_curve.png.")
+                    "learned_policy/NPG/rewards.csv and the curve to answers/npg_curve.png.",
+        formatter_class=HelpFormatter)
     parser.add_argument("--N", type=positive_int, default=100,
                         help="trajectories sampled per NPG iteration (default: 100)")
     parser.add_argument("--T", type=positive_int, default=20,
@@ -193,9 +194,11 @@ def parse_args():
                            f"theta, print mean +- std and PASS/FAIL against {TARGET}")
     mode.add_argument("--seeds", type=seed_list, metavar="RANGE",
                       help="train once per seed (e.g. 0-19 or 0,4,7) and write every "
-                           "iteration's reward to answers/npg_seeds.csv; saves no theta")
+                           "iteration's reward to answers/npg_seeds.csv; saves no theta "
+                           "(default: one run, with --seed)")
     parser.add_argument("--record", metavar="PATH",
-                        help="with --eval: also save one episode of the policy as a GIF at PATH")
+                        help="with --eval: also save one whole episode of the policy as a GIF at "
+                             "PATH, reset with --seed (default: no GIF)")
     args = parser.parse_args()
     if args.record and not args.eval:
         parser.error("--record needs --eval")

@@ -29,7 +29,7 @@ import optuna
 import yaml
 
 import ppo
-from common import atomic_path, fail, parse_seeds, positive_int
+from common import HelpFormatter, atomic_path, fail, parse_seeds, positive_int
 from experiments import run_seed, summarize
 
 DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
@@ -198,19 +198,25 @@ def write_record(storage, config_path=ppo.DEFAULT_CONFIG):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter,
                                      epilog=__doc__.split("\n\n", 1)[1])
-    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(ppo.TARGETS))
+    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(ppo.TARGETS),
+                        help="env to tune; its trials go to the study ppo-<env_id> and its block of the "
+                             "config is the base that --try changes")
     parser.add_argument("--num_trials", type=positive_int, default=20, help="trials to run (over all workers)")
     parser.add_argument("--jobs", type=positive_int, default=1, help="worker processes sharing the study")
     parser.add_argument("--seeds", default="0-2", help="training seeds per trial, e.g. 0-2")
     parser.add_argument("--budget", type=positive_int, help="env steps per training run "
-                        f"(default per env: {DEFAULT_BUDGET})")
-    parser.add_argument("--storage", default=DEFAULT_STORAGE, help="Optuna storage URL shared by all workers")
+                        f"(default: per env, {DEFAULT_BUDGET})")
+    parser.add_argument("--storage", default=DEFAULT_STORAGE,
+                        help="Optuna storage URL shared by all workers (default: sqlite:///tune.db, the file "
+                             "beside tune.py)")
     parser.add_argument("--try", dest="given", nargs="+", metavar="NAME=VALUE",
-                        help="score the committed block with these values changed, instead of searching")
-    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml (blocks and record)")
+                        help="score the committed block with these values changed, instead of searching "
+                             "(default: search)")
+    parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
+                        help="hyperparameters yaml, blocks and record (default: hyperparameters.yaml beside "
+                             "tune.py)")
     parser.add_argument("--write_record", action="store_true", help="only rewrite the yaml record")
     parser.add_argument("--no_record", action="store_true", help="do not rewrite hyperparameters.yaml")
     args = parser.parse_args(argv)
