@@ -22,10 +22,9 @@ import time  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
-from common import HelpFormatter, positive_int  # noqa: E402
+from common import HelpFormatter, Progress, positive_int  # noqa: E402
 from train_npg import ENV_ID, HORIZON, npg_iterations  # noqa: E402
 
 SETTING = dict(N=100, T=20, delta=0.01, lamb=1e-3)
@@ -84,15 +83,16 @@ def main():
 
     times = {name: [] for name in VARIANTS}
     final_reward = {}
-    with tqdm(total=args.repeats * len(VARIANTS), desc="bench", unit="run") as bar:
-        for _ in range(args.repeats):
-            for name, run in VARIANTS.items():
-                np.random.seed(SEED)
-                start = time.perf_counter()
-                iterations = run()
-                times[name].append(time.perf_counter() - start)
-                final_reward[name] = iterations[-1][1]
-                bar.update()
+    # Each run takes seconds: captured output gets a line per run.
+    runs = [name for _ in range(args.repeats) for name in VARIANTS]
+    bar = Progress(runs, "bench", unit="run", every=1)
+    for name in bar:
+        np.random.seed(SEED)
+        start = time.perf_counter()
+        iterations = VARIANTS[name]()
+        times[name].append(time.perf_counter() - start)
+        final_reward[name] = iterations[-1][1]
+        bar.set_postfix(variant=name, wall_s=f"{times[name][-1]:.2f}")
 
     medians = {name: statistics.median(t) for name, t in times.items()}
     print(f"{'variant':<30}{'median wall s':>14}{'runs (s)':>26}{'final reward':>14}")

@@ -1,4 +1,4 @@
-"""Helpers shared by the project's scripts: atomic files, CSV logs, plots, flag checks.
+"""Helpers shared by the project's scripts: atomic files, CSV logs, plots, progress, flag checks.
 
 Every file a script produces goes through `atomic_path`, so an interrupted run never leaves
 a half-written model, log or figure behind: the data goes to a temporary file beside the
@@ -8,10 +8,12 @@ import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and t
 import argparse
 import contextlib
 import csv
+import math
 import os
 import subprocess
 import sys
 import tempfile
+import time
 import warnings
 
 import matplotlib
@@ -19,6 +21,7 @@ import matplotlib
 matplotlib.use("Agg")  # never open a window: the scripts run on headless machines too
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
+from tqdm import tqdm  # noqa: E402
 
 # Headless rendering for GIFs: MuJoCo reads MUJOCO_GL when it is first imported, so it is set
 # here, before any env exists; pygame (CartPole, LunarLander) draws into a dummy video driver.
@@ -150,6 +153,54 @@ def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2)
     with atomic_path(path) as tmp:
         imageio.mimsave(tmp, frames, format="GIF", duration=1000 * frame_skip / 50, loop=0)
     return total
+
+
+class Progress:
+    """Progress over `iterable`: a tqdm bar on a terminal; where the output is captured (a file,
+    a pipe, CI), one plain, flushed line every `every` steps instead (default: a tenth of the run),
+    with the same figures, since a bar's carriage-return updates make a log one unreadable line.
+
+        bar = Progress(range(epochs), "CartPole-v0", unit="iter")
+        for iteration in bar:
+            ...
+            bar.set_postfix(mean_return="23.4")   # the bar's figures, and the next line's
+
+    enabled=False shows neither. Both go to stderr, as tqdm's bar does.
+    """
+
+    def __init__(self, iterable, desc, total=None, unit="it", every=None, enabled=True, leave=True,
+                 stream=None):
+        self.iterable, self.desc, self.unit = iterable, desc, unit
+        self.total = len(iterable) if total is None else total
+        self.every = every or max(1, math.ceil(self.total / 10))
+        self.stream = sys.stderr if stream is None else stream
+        on_terminal = enabled and self.stream.isatty()
+        self.bar = tqdm(total=self.total, desc=desc, unit=unit, leave=leave, file=self.stream) if on_terminal else None
+        self.lines = enabled and not on_terminal
+        self.figures, self.done, self.start = {}, 0, time.perf_counter()
+
+    def set_postfix(self, **figures):
+        self.figures = figures
+        if self.bar is not None:
+            self.bar.set_postfix(figures, refresh=False)
+
+    def __iter__(self):
+        try:
+            for item in self.iterable:
+                yield item  # the loop's body runs here, and may set the figures
+                self.done += 1
+                if self.bar is not None:
+                    self.bar.update()
+                elif self.lines and (self.done % self.every == 0 or self.done == self.total):
+                    self.line()
+        finally:  # also when the loop stops early
+            if self.bar is not None:
+                self.bar.close()
+
+    def line(self):
+        figures = "".join(f", {name}={value}" for name, value in self.figures.items())
+        print(f"{self.desc}: {self.done}/{self.total} {self.unit} ({100 * self.done / self.total:.0f}%), "
+              f"{time.perf_counter() - self.start:.1f} s{figures}", file=self.stream, flush=True)
 
 
 def parse_seeds(text):

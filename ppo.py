@@ -29,9 +29,9 @@ import numpy as np
 import torch
 import torch.nn as nn
 import yaml
-from tqdm import tqdm
 
-from common import HelpFormatter, atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv
+from common import (
+    HelpFormatter, Progress, atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv)
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
@@ -264,7 +264,7 @@ def train(
     episodes_done, env_steps, start = 0, 0, time.perf_counter()
     history = []
 
-    bar = tqdm(range(1, epochs + 1), desc=env_id, disable=not progress, leave=False)
+    bar = Progress(range(1, epochs + 1), env_id, unit="iter", enabled=progress, leave=False)
     for iteration in bar:
         iteration_start = time.perf_counter()
         if anneal_lr:

@@ -1,7 +1,8 @@
 """Tests of common.py's shared helpers."""
+import io
 import subprocess
 
-from common import read_csv, tracked_by_git, write_csv
+from common import Progress, read_csv, tracked_by_git, write_csv
 
 
 def test_csv_cells_come_back_with_their_written_types(tmp_path):
@@ -28,3 +29,20 @@ def test_tracked_by_git_names_only_existing_tracked_files(tmp_path):
     (repo / "deleted.txt").unlink()  # tracked, but nothing left to overwrite
     paths = [str(repo / name) for name in ("tracked.txt", "untracked.txt", "deleted.txt")]
     assert tracked_by_git(paths) == [str(repo / "tracked.txt")]
+
+
+def test_progress_writes_plain_lines_every_tenth_when_captured():
+    log = io.StringIO()  # not a terminal, as a file, a pipe or CI
+    bar = Progress(range(25), "run", unit="iter", stream=log)
+    for i in bar:
+        bar.set_postfix(square=i * i)
+    lines = log.getvalue().splitlines()
+    assert "\r" not in log.getvalue()
+    assert [line.split(" iter")[0] for line in lines] == [f"run: {n}/25" for n in (3, 6, 9, 12, 15, 18, 21, 24, 25)]
+    assert lines[-1].endswith(", square=576")
+
+
+def test_progress_disabled_writes_nothing():
+    log = io.StringIO()
+    assert list(Progress(range(5), "run", enabled=False, stream=log)) == list(range(5))
+    assert log.getvalue() == ""

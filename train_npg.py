@@ -28,12 +28,11 @@ import statistics  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    HelpFormatter, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve, positive_float, positive_int,
-    record_gif, seed_list, write_csv)
+    HelpFormatter, Progress, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve,
+    positive_float, positive_int, record_gif, seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
@@ -209,13 +208,12 @@ def run_training(args):
     note_overwrite([THETA_PATH, REWARDS_PATH, CURVE_PATH])
     np.random.seed(args.seed)
     episode_rewards, etas = [], []
-    with tqdm(total=args.T, desc="NPG", unit="iter") as bar:
-        for theta, mean_reward, eta in npg_iterations(args.N, args.T, args.delta, args.lamb):
-            bar.write(f"iteration {len(episode_rewards):2d}: mean reward {mean_reward:6.1f}  "
-                      f"eta {eta:.4f}")
-            episode_rewards.append(mean_reward)
-            etas.append(eta)
-            bar.update()
+    bar = Progress(npg_iterations(args.N, args.T, args.delta, args.lamb), "NPG", total=args.T,
+                   unit="iter")
+    for theta, mean_reward, eta in bar:
+        bar.set_postfix(mean_reward=f"{mean_reward:.1f}", eta=f"{eta:.4f}")
+        episode_rewards.append(mean_reward)
+        etas.append(eta)
     with atomic_path(THETA_PATH) as tmp:
         np.save(tmp, theta)
     write_csv(REWARDS_PATH, [{"iteration": t, "mean_reward": r, "eta": e}
@@ -233,19 +231,17 @@ def run_training(args):
 def run_seeds(args):
     note_overwrite([SEEDS_PATH])
     rows, firsts, finals = [], [], []
-    with tqdm(total=len(args.seeds) * args.T, desc="NPG seeds", unit="iter") as bar:
-        for seed in args.seeds:
-            np.random.seed(seed)
-            rewards = []
-            for _, mean_reward, _ in npg_iterations(args.N, args.T, args.delta, args.lamb):
-                rewards.append(mean_reward)
-                bar.update()
-            rows += [{"seed": seed, "iteration": t, "mean_reward": r}
-                     for t, r in enumerate(rewards)]
-            firsts.append(first_above(rewards))
-            finals.append(rewards[-1])
-            bar.write(f"seed {seed:3d}: first above {TARGET} at iteration {firsts[-1]}, "
-                      f"final {finals[-1]:.1f}")
+    # A seed is a whole run: captured output gets a line per seed, with what that seed did.
+    bar = Progress(args.seeds, "NPG seeds", unit="seed", every=1)
+    for seed in bar:
+        np.random.seed(seed)
+        rewards = [mean_reward for _, mean_reward, _ in
+                   npg_iterations(args.N, args.T, args.delta, args.lamb)]
+        rows += [{"seed": seed, "iteration": t, "mean_reward": r}
+                 for t, r in enumerate(rewards)]
+        firsts.append(first_above(rewards))
+        finals.append(rewards[-1])
+        bar.set_postfix(seed=seed, first_above_target=firsts[-1], final=f"{finals[-1]:.1f}")
     write_csv(SEEDS_PATH, rows)
     reached = [t for t in firsts if t is not None]
     # A seed that never gets above the target counts as later than any that did.
@@ -272,7 +268,8 @@ def run_eval(args):
     print(f"{os.path.relpath(THETA_PATH)} on {EVAL_EPISODES} fresh {ENV_ID} episodes: "
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
     if args.record:
-        total = record_gif(ENV_ID, policy_actor(theta, env.action_space.n), args.record, seed=args.seed)
+        act = policy_actor(theta, env.action_space.n)
+        total = record_gif(ENV_ID, act, args.record, seed=args.seed)
         print(f"recorded one episode (total reward {total:.0f}) to {args.record}")
 
 
