@@ -128,31 +128,38 @@ def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
     save_figure(fig, path)
 
 
-def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2):
-    """Run one episode of `act` (observation -> action) on env_id and save it as a GIF.
+def record_gif(env_id, act, path, seed=0, frame_skip=2, max_frames=300, shrink=2):
+    """Run one whole episode of `act` (observation -> action) on env_id, reset with `seed`, and
+    save it as a GIF; returns (the episode's total reward, its number of steps).
 
-    Renders off-screen (rgb_array; see the headless settings at the top of this module). Every
-    `frame_skip`-th frame at 1/`shrink` resolution keeps the file small. Returns the episode's
-    total reward.
+    The episode runs to its end, by termination or the env's time limit (LunarLander-v2's is
+    1000 steps). The file stays small: frames at 1/`shrink` resolution, taken every k-th step,
+    k = frame_skip doubling whenever more than max_frames would be kept; each frame is shown for
+    k steps of the env's render_fps, so the GIF plays at the env's own speed. Renders off-screen
+    (rgb_array; see the headless settings at the top of this module).
     """
     import gymnasium as gym
     import imageio
 
     env = gym.make(env_id, render_mode="rgb_array")
     obs, _ = env.reset(seed=seed)
-    frames, total = [env.render()], 0.0
-    for step in range(max_steps):
+    frames, stride, total, steps, done = [env.render()[::shrink, ::shrink]], frame_skip, 0.0, 0, False
+    while not done:
         obs, reward, terminated, truncated, _ = env.step(act(obs))
-        total += reward
-        if step % frame_skip == 0 or terminated or truncated:
-            frames.append(env.render())
-        if terminated or truncated:
-            break
+        total += float(reward)
+        steps += 1
+        done = terminated or truncated
+        if steps % stride == 0:
+            frames.append(env.render()[::shrink, ::shrink])
+            if len(frames) > max_frames:  # frame k shows step k * stride: keep every other one
+                frames, stride = frames[::2], 2 * stride
+    if steps % stride:
+        frames.append(env.render()[::shrink, ::shrink])  # the episode's last state
+    fps = env.metadata.get("render_fps", 50)
     env.close()
-    frames = [frame[::shrink, ::shrink] for frame in frames]
     with atomic_path(path) as tmp:
-        imageio.mimsave(tmp, frames, format="GIF", duration=1000 * frame_skip / 50, loop=0)
-    return total
+        imageio.mimsave(tmp, frames, format="GIF", duration=1000 * stride / fps, loop=0)
+    return total, steps
 
 
 class Progress:

@@ -699,8 +699,9 @@ def run_evaluation(args):
         def act(obs):
             with torch.no_grad():
                 return model.action_value(torch.as_tensor(obs, dtype=torch.float32))[0].numpy()
-        total = record_gif(args.env, act, args.record, seed=args.eval_seed)
-        print(f"recorded one episode (total reward {total:.1f}) to {args.record}")
+        total, steps = record_gif(args.env, act, args.record, seed=args.eval_seed)
+        print(f"recorded one whole episode (reset seed {args.eval_seed}, {steps} steps, total reward "
+              f"{total:.1f}) to {args.record}")
     target = TARGETS.get(args.env)
     return 0 if target is None or totals.mean() >= target else 1
 

@@ -269,8 +269,9 @@ def run_eval(args):
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
     if args.record:
         act = policy_actor(theta, env.action_space.n)
-        total = record_gif(ENV_ID, act, args.record, seed=args.seed)
-        print(f"recorded one episode (total reward {total:.0f}) to {args.record}")
+        total, steps = record_gif(ENV_ID, act, args.record, seed=args.seed)
+        print(f"recorded one whole episode (reset seed {args.seed}, {steps} steps, total reward "
+              f"{total:.0f}) to {args.record}")
 
 
 def main():
