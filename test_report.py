@@ -1,4 +1,5 @@
 """Tests of make_report.py's own arithmetic, against independent references."""
+import os
 import re
 
 import numpy as np
@@ -21,10 +22,56 @@ def test_sweep_values_sorted_numbers_and_first_seen_words():
     assert make_report.sweep_values([{"value": "false"}, {"value": "true"}, {"value": "false"}]) == ["false", "true"]
 
 
-def test_sized_table_widths_follow_longest_cells_and_sum_to_100():
-    html = ("<table><tr><th>a</th><th>b</th></tr>"
-            f"<tr><td>1</td><td>{'x' * 100}</td></tr></table>")
-    out = re.sub(r"<table>.*?</table>", make_report._sized_table, html, flags=re.S)
-    widths = [int(w) for w in re.findall(r'width="(\d+)%"', out)]
-    assert len(widths) == 2 and widths[1] > 5 * widths[0] and abs(sum(widths) - 100) <= 1
+def report_tables():
+    """(header, rows) of every table of the committed report."""
+    import markdown
+    with open(os.path.join(make_report.ANSWERS, "answers.md")) as f:
+        html = markdown.markdown(f.read(), extensions=["tables"])
+    return [make_report.html_tables(table) for table in re.findall(r"<table>.*?</table>", html, flags=re.S)]
 
+
+# Cells the first PDF broke: "seeds >= target" as "seed s >= targ et", and "10/10" as "10/1" / "0".
+TUNING_LIKE = (["trial", "source", "score", "seeds >= target", "train s", "differs from the final block by"],
+               [["24", "given", "197.87", "10/10", "6.3", "num_envs=16, num_steps=64, " * 6 + "hidden_sizes=[128, 128]"]])
+# Words so long that even the smallest size cannot set all columns side by side.
+TOO_WIDE = (["key"] + [f"column_{i}" for i in range(6)], [["row"] + ["w" * 30] * 6])
+
+
+def broken_cells(pdf, header, rows):
+    """The cells that fpdf2's own line breaker splits inside a word, at the font size and column
+    widths `table_layout` gives the table (as `write_table` renders it: same padding, bold header)."""
+    size, parts = make_report.table_layout(pdf, header, rows, pdf.epw)
+    broken = []
+    for columns, widths in parts:
+        assert sum(widths) <= pdf.epw + 1e-6
+        for r, cells in enumerate([header] + rows):
+            pdf.set_font("dejavu", "B" if r == 0 else "", size)
+            for c, width in zip(columns, widths):
+                lines = pdf.multi_cell(w=width, text=cells[c], padding=make_report.CELL_PADDING, dry_run=True,
+                                       output="LINES")
+                if [word for line in lines for word in line.split()] != cells[c].split():
+                    broken.append((cells[c], lines))
+    return broken
+
+
+@pytest.mark.parametrize("table", report_tables() + [TUNING_LIKE, TOO_WIDE])
+def test_no_table_header_or_cell_breaks_inside_a_word(table):
+    assert broken_cells(make_report.new_pdf(), *table) == []
+
+
+def test_a_table_too_wide_for_the_page_is_split_repeating_its_first_column():
+    size, parts = make_report.table_layout(make_report.new_pdf(), *TOO_WIDE, width=190)
+    assert size == make_report.TABLE_PT[-1] and len(parts) > 1
+    assert all(columns[0] == 0 for columns, _ in parts)
+    assert sorted(c for columns, _ in parts for c in columns[1:]) == list(range(1, 7))
+
+
+def test_a_narrow_table_keeps_the_largest_size_and_one_line_cells():
+    pdf = make_report.new_pdf()
+    header, rows = ["env", "seeds"], [["CartPole-v0", "10/10"]]
+    size, [(columns, widths)] = make_report.table_layout(pdf, header, rows, pdf.epw)
+    assert size == make_report.TABLE_PT[0] and columns == [0, 1] and sum(widths) < pdf.epw / 2
+    for cell, width in zip(rows[0], widths):
+        pdf.set_font("dejavu", size=size)
+        assert len(pdf.multi_cell(w=width, text=cell, padding=make_report.CELL_PADDING, dry_run=True,
+                                  output="LINES")) == 1
