@@ -1,4 +1,4 @@
-"""Helpers shared by the project's scripts: atomic files, CSV logs, plots, flag checks.
+"""Helpers shared by the project's scripts: atomic files, CSV logs, plots, progress, flag checks.
 
 Every file a script produces goes through `atomic_path`, so an interrupted run never leaves
 a half-written model, log or figure behind: the data goes to a temporary file beside the
@@ -8,9 +8,12 @@ import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and t
 import argparse
 import contextlib
 import csv
+import math
 import os
+import subprocess
 import sys
 import tempfile
+import time
 import warnings
 
 import matplotlib
@@ -18,6 +21,7 @@ import matplotlib
 matplotlib.use("Agg")  # never open a window: the scripts run on headless machines too
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
+from tqdm import tqdm  # noqa: E402
 
 # Headless rendering for GIFs: MuJoCo reads MUJOCO_GL when it is first imported, so it is set
 # here, before any env exists; pygame (CartPole, LunarLander) draws into a dummy video driver.
@@ -47,6 +51,29 @@ def atomic_path(path):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def tracked_by_git(paths):
+    """The paths among `paths` that exist and that git tracks; none where git or a repository is absent."""
+    tracked = []
+    for path in paths:
+        folder, name = os.path.split(os.path.abspath(path))
+        try:
+            found = subprocess.run(["git", "-C", folder, "ls-files", "--error-unmatch", "--", name],
+                                   capture_output=True, timeout=30).returncode == 0
+        except (OSError, subprocess.SubprocessError):
+            found = False
+        if found and os.path.exists(path):
+            tracked.append(path)
+    return tracked
+
+
+def note_overwrite(paths):
+    """Before a run replaces files that git tracks, say so in one line, with the command that restores them."""
+    tracked = [os.path.relpath(path) for path in tracked_by_git(paths)]
+    if tracked:
+        print(f"note: this run overwrites {', '.join(tracked)}, which git tracks; to get the committed "
+              f"files back: git checkout -- {' '.join(tracked)}", flush=True)
 
 
 def write_csv(path, rows):
@@ -101,31 +128,86 @@ def plot_curve(y, path, title, xlabel, ylabel, x=None, target=None):
     save_figure(fig, path)
 
 
-def record_gif(env_id, act, path, seed=0, max_steps=400, frame_skip=2, shrink=2):
-    """Run one episode of `act` (observation -> action) on env_id and save it as a GIF.
+def record_gif(env_id, act, path, seed=0, frame_skip=2, max_frames=300, shrink=2):
+    """Run one whole episode of `act` (observation -> action) on env_id, reset with `seed`, and
+    save it as a GIF; returns (the episode's total reward, its number of steps).
 
-    Renders off-screen (rgb_array; see the headless settings at the top of this module). Every
-    `frame_skip`-th frame at 1/`shrink` resolution keeps the file small. Returns the episode's
-    total reward.
+    The episode runs to its end, by termination or the env's time limit (LunarLander-v2's is
+    1000 steps). The file stays small: frames at 1/`shrink` resolution, taken every k-th step,
+    k = frame_skip doubling whenever more than max_frames would be kept; each frame is shown for
+    k steps of the env's render_fps, so the GIF plays at the env's own speed. Renders off-screen
+    (rgb_array; see the headless settings at the top of this module).
     """
     import gymnasium as gym
     import imageio
 
     env = gym.make(env_id, render_mode="rgb_array")
     obs, _ = env.reset(seed=seed)
-    frames, total = [env.render()], 0.0
-    for step in range(max_steps):
+    frames, stride, total, steps, done = [env.render()[::shrink, ::shrink]], frame_skip, 0.0, 0, False
+    while not done:
         obs, reward, terminated, truncated, _ = env.step(act(obs))
-        total += reward
-        if step % frame_skip == 0 or terminated or truncated:
-            frames.append(env.render())
-        if terminated or truncated:
-            break
+        total += float(reward)
+        steps += 1
+        done = terminated or truncated
+        if steps % stride == 0:
+            frames.append(env.render()[::shrink, ::shrink])
+            if len(frames) > max_frames:  # frame k shows step k * stride: keep every other one
+                frames, stride = frames[::2], 2 * stride
+    if steps % stride:
+        frames.append(env.render()[::shrink, ::shrink])  # the episode's last state
+    fps = env.metadata.get("render_fps", 50)
     env.close()
-    frames = [frame[::shrink, ::shrink] for frame in frames]
     with atomic_path(path) as tmp:
-        imageio.mimsave(tmp, frames, format="GIF", duration=1000 * frame_skip / 50, loop=0)
-    return total
+        imageio.mimsave(tmp, frames, format="GIF", duration=1000 * stride / fps, loop=0)
+    return total, steps
+
+
+class Progress:
+    """Progress over `iterable`: a tqdm bar on a terminal; where the output is captured (a file,
+    a pipe, CI), one plain, flushed line every `every` steps instead (default: a tenth of the run),
+    with the same figures, since a bar's carriage-return updates make a log one unreadable line.
+
+        bar = Progress(range(epochs), "CartPole-v0", unit="iter")
+        for iteration in bar:
+            ...
+            bar.set_postfix(mean_return="23.4")   # the bar's figures, and the next line's
+
+    enabled=False shows neither. Both go to stderr, as tqdm's bar does.
+    """
+
+    def __init__(self, iterable, desc, total=None, unit="it", every=None, enabled=True, leave=True,
+                 stream=None):
+        self.iterable, self.desc, self.unit = iterable, desc, unit
+        self.total = len(iterable) if total is None else total
+        self.every = every or max(1, math.ceil(self.total / 10))
+        self.stream = sys.stderr if stream is None else stream
+        on_terminal = enabled and self.stream.isatty()
+        self.bar = tqdm(total=self.total, desc=desc, unit=unit, leave=leave, file=self.stream) if on_terminal else None
+        self.lines = enabled and not on_terminal
+        self.figures, self.done, self.start = {}, 0, time.perf_counter()
+
+    def set_postfix(self, **figures):
+        self.figures = figures
+        if self.bar is not None:
+            self.bar.set_postfix(figures, refresh=False)
+
+    def __iter__(self):
+        try:
+            for item in self.iterable:
+                yield item  # the loop's body runs here, and may set the figures
+                self.done += 1
+                if self.bar is not None:
+                    self.bar.update()
+                elif self.lines and (self.done % self.every == 0 or self.done == self.total):
+                    self.line()
+        finally:  # also when the loop stops early
+            if self.bar is not None:
+                self.bar.close()
+
+    def line(self):
+        figures = "".join(f", {name}={value}" for name, value in self.figures.items())
+        print(f"{self.desc}: {self.done}/{self.total} {self.unit} ({100 * self.done / self.total:.0f}%), "
+              f"{time.perf_counter() - self.start:.1f} s{figures}", file=self.stream, flush=True)
 
 
 def parse_seeds(text):
@@ -148,6 +230,21 @@ def seed_list(text):
         return parse_seeds(text)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """--help that shows every option's default: "(default: X)" is added to each option that takes
+    a value, unless its help says in words what happens without it ("(default: no GIF)"); a
+    required option says so. The description and epilog keep their line breaks, so a script's
+    docstring reads as written."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.required:
+            return text + " (required)"
+        if "(default" in text or action.default in (None, argparse.SUPPRESS) or action.nargs == 0:
+            return text
+        return text + " (default: %(default)s)"
 
 
 def fail(message, code=2):

@@ -15,23 +15,29 @@ import collections
 import copy
 import inspect
 import os
+import pickle
 import random
+import re
 import sys
 import time
+import warnings
+import zipfile
 
 import gymnasium as gym
 import numpy as np
 import torch
 import torch.nn as nn
 import yaml
-from tqdm import tqdm
 
-from common import atomic_path, fail, plot_curve, positive_int, record_gif, write_csv
+from common import (
+    HelpFormatter, Progress, atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv)
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
+DEFAULT_OUT = "learned_policy"  # the handout's folder of <env>/model.pt, relative to the working directory
+RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a training run writes to <out>/<env>/
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
 EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
 
@@ -159,6 +165,29 @@ def make_policy(env, hidden_sizes=(64, 64), obs_norm=False, init_log_std=0.0):
                                  init_log_std, act_space.low, act_space.high)
 
 
+def space_sizes(observation_space, action_space):
+    """(state size, number of actions or action dimensions, discrete?) of an env's spaces,
+    in the form of `ActorCritic.sizes()`."""
+    discrete = isinstance(action_space, gym.spaces.Discrete)
+    actions = int(action_space.n) if discrete else int(np.prod(action_space.shape))
+    return int(np.prod(observation_space.shape)), actions, discrete
+
+
+def sizes_text(state_size, actions, discrete):
+    return f"a state of size {state_size} and {actions} {'discrete actions' if discrete else 'action dimensions'}"
+
+
+def check_fits(model, env, what="the model"):
+    """ValueError naming both shapes if `model` was made for other spaces than `env`'s."""
+    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
+        return  # a policy of someone else's making: nothing to read its sizes from
+    wanted = space_sizes(env.observation_space, env.action_space)
+    if model.sizes() != wanted:
+        name = env.spec.id if env.spec is not None else "the env"
+        raise ValueError(f"{what} is a policy for {sizes_text(*model.sizes())}, while {name} has "
+                         f"{sizes_text(*wanted)}: it was trained on another env")
+
+
 def explained_variance(predicted, target):
     """1 - Var(target - predicted) / Var(target); 1 is perfect, 0 is no better than a constant."""
     var_target = target.var()
@@ -272,7 +301,7 @@ def train(
     episodes_done, env_steps, start = 0, 0, time.perf_counter()
     history = []
 
-    bar = tqdm(range(1, epochs + 1), desc=env_id, disable=not progress, leave=False)
+    bar = Progress(range(1, epochs + 1), env_id, unit="iter", enabled=progress, leave=False)
     for iteration in bar:
         iteration_start = time.perf_counter()
         if anneal_lr:
@@ -478,10 +507,11 @@ def save_model(policy, path):
 
 
 def save_run(policy, history, folder, env_id):
-    """model.pt, metrics.csv and learning_curve.png of one training run."""
-    save_model(policy, os.path.join(folder, "model.pt"))
-    write_csv(os.path.join(folder, "metrics.csv"), history)
-    plot_curve([m["mean_return"] for m in history], os.path.join(folder, "learning_curve.png"),
+    """The RUN_FILES of one training run."""
+    model_file, metrics_file, curve_file = (os.path.join(folder, name) for name in RUN_FILES)
+    save_model(policy, model_file)
+    write_csv(metrics_file, history)
+    plot_curve([m["mean_return"] for m in history], curve_file,
                title=f"PPO on {env_id}", xlabel="training iteration",
                ylabel="mean return (last 100 episodes)", target=TARGETS.get(env_id))
 
@@ -503,18 +533,49 @@ def episode_returns(model, env, num_ep=100):
 
 
 def val(model, env, num_ep=100):
-    """Average total reward of `model` over num_ep episodes of `env`."""
+    """Average total reward of `model` over num_ep episodes of `env`.
+
+    ValueError, naming both shapes, if the model was made for another env's spaces.
+    """
+    check_fits(model, env)
     return float(episode_returns(model, env, num_ep).mean())
 
 
-def load_model(path):
-    """Load a model saved by `train`; a missing or unreadable file raises ValueError."""
+def load_model(path, env_id=None):
+    """Load a model saved by `train`, in eval mode.
+
+    Raises ValueError with one line that says what the file is, if it is not such a model:
+    missing, not a torch save, cut short, holding something else than this project's policies,
+    or (with env_id) a policy for another env's state and action sizes.
+    """
     if not os.path.isfile(path):
         raise ValueError(f"no model at {path}")
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head != b"PK\x03\x04":  # torch.save writes a zip archive
+        kind = "a plain Python pickle" if head[:1] == b"\x80" else "neither a torch archive nor a pickle"
+        raise ValueError(f"{path} is not a model saved by torch.save: it is {kind}")
+    if not zipfile.is_zipfile(path):
+        raise ValueError(f"{path} is cut short or damaged: {os.path.getsize(path):,} bytes of a torch "
+                         "archive without its end")
     try:
-        model = torch.load(path)
-    except Exception as exc:  # a truncated or foreign file: say which, not a traceback
-        raise ValueError(f"cannot load {path}: {exc.__class__.__name__}: {str(exc).splitlines()[0]}") from None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # torch's notes on pickle protocols are not the user's concern
+            model = torch.load(path)
+    except pickle.UnpicklingError as exc:
+        # torch's weights_only unpickler refuses any class not registered in models.py.
+        refused = re.search(r"GLOBAL ([\w.]+)", str(exc))
+        what = refused.group(1) if refused else "objects of other classes"
+        raise ValueError(f"{path} holds {what}, not one of this project's policies; only models that "
+                         "ppo.py saved are loaded") from None
+    except (RuntimeError, OSError, EOFError) as exc:  # a damaged archive
+        raise ValueError(f"{path} is damaged: {exc.__class__.__name__}: {str(exc).splitlines()[0]}") from None
+    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
+        raise ValueError(f"{path} holds a {type(model).__name__}, not a whole policy as ppo.py saves one")
+    if env_id is not None:
+        probe = gym.make(env_id)
+        check_fits(model, probe, what=path)
+        probe.close()
     model.eval()
     return model
 
@@ -571,6 +632,8 @@ assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
 
 def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
     """The `train` keyword arguments of env_id's block; ValueError with advice if unusable."""
+    # Only someone reading the default file can be helped by pointing --config elsewhere.
+    elsewhere = " or pass --config with another file" if os.path.abspath(path) == DEFAULT_CONFIG else ""
     try:
         with open(path) as f:
             config = yaml.safe_load(f)
@@ -579,11 +642,11 @@ def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         line = f" at line {where.line + 1}" if where else ""
-        raise ValueError(f"{path} is not valid YAML{line}; fix the file or pass --config") from None
+        raise ValueError(f"{path} is not valid YAML{line}; fix the file{elsewhere}") from None
     if not isinstance(config, dict) or not isinstance(config.get(env_id), dict):
         blocks = sorted(k for k in (config or {}) if k != RESULTS_KEY) if isinstance(config, dict) else []
         raise ValueError(f"{path} has no block for {env_id} (it has: {', '.join(blocks) or 'none'}); "
-                         f"add one or pass --config")
+                         f"add one{elsewhere}")
     block = dict(config[env_id])
     unknown = sorted(set(block) - set(HYPERPARAMETERS))
     if unknown:
@@ -600,23 +663,50 @@ def evaluation_summary(env_id, totals):
             f"min {totals.min():.2f}{verdict}")
 
 
+def block_values(env_id, config):
+    """(heading, {flag: what it overrides}) for --help: each flag's value in env_id's block, or
+    train's default where the block leaves it out."""
+    defaults = inspect.signature(train).parameters
+    try:
+        block = load_hyperparameters(env_id, config)
+        heading = (f"hyperparameters: each flag overrides one value of the {env_id} block of "
+                   f"{os.path.relpath(config)} (--env X --help shows X's)")
+    except ValueError as exc:
+        block, heading = {}, f"hyperparameters (the {env_id} block is unusable: {exc})"
+    now = {name: f"{env_id} block: {block[name]}" if name in block else f"train's default: {defaults[name].default}"
+           for name in HYPERPARAMETERS}
+    return heading, now
+
+
 def parse_args(argv):
-    parser = argparse.ArgumentParser(
-        description="Train PPO on an env with its block of hyperparameters.yaml, or evaluate a saved model.",
-        epilog="Any hyperparameter flag overrides that one value of the yaml block, e.g. --lr 1e-3.")
-    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
+    # --env and --config come first: the help of the hyperparameter flags shows that block's values.
+    choice = argparse.ArgumentParser(add_help=False, formatter_class=HelpFormatter)
+    choice.add_argument("--env", "--env_id", dest="env", default="CartPole-v0",
                         help="gymnasium env id (CartPole-v0, LunarLander-v2, Reacher-v4)")
-    parser.add_argument("--config", default=DEFAULT_CONFIG, help="yaml file with one block per env id")
-    parser.add_argument("--out", default="learned_policy", help="folder for <env>/model.pt, metrics.csv, plot")
+    choice.add_argument("--config", default=DEFAULT_CONFIG,
+                        help="yaml file with one block per env id (default: hyperparameters.yaml beside ppo.py)")
+    chosen, _ = choice.parse_known_args(argv)
+    heading, now = block_values(chosen.env, chosen.config)
+
+    summary, usage, examples, _ = __doc__.split("\n\n", 3)
+    parser = argparse.ArgumentParser(description=summary, epilog=f"{usage}\n\n{examples}", parents=[choice],
+                                     formatter_class=HelpFormatter)
+    parser.add_argument("--out", default=DEFAULT_OUT,
+                        help="folder of <env>/model.pt, metrics.csv and learning_curve.png; training writes "
+                             "there, so by default it replaces the committed model (the handout's place, where "
+                             "the grader's train saves too)")
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
-    parser.add_argument("--eval_seed", type=int, default=2025, help="seed of the evaluation episodes")
-    parser.add_argument("--record", metavar="PATH", help="with --eval: also save one episode as a GIF at PATH")
-    parser.add_argument("--no_progress", action="store_true", help="hide the progress bar")
-    group = parser.add_argument_group("hyperparameters (override the yaml block)")
+    parser.add_argument("--eval_seed", type=int, default=2025,
+                        help="seed of the evaluation episodes, and the reset seed of the --record episode")
+    parser.add_argument("--record", metavar="PATH",
+                        help="with --eval: also save one whole episode as a GIF at PATH (default: no GIF)")
+    parser.add_argument("--no_progress", action="store_true", help="no progress bar or progress lines")
+    group = parser.add_argument_group(heading.replace("%", "%%"))
     for name, (kind, help_text) in HYPERPARAMETERS.items():
-        group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS, help=help_text)
+        group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS,
+                           help=f"{help_text} ({now[name]})".replace("%", "%%"))
     return parser.parse_args(argv)
 
 
@@ -627,8 +717,17 @@ def evaluation_seeds(seed, episodes):
     return seeds
 
 
+def training_command(args):
+    """The command that trains the model `--eval` looks for."""
+    out = "" if args.out == DEFAULT_OUT else f" --out {args.out}"
+    return f"python ppo.py --env {args.env}{out}"
+
+
 def run_evaluation(args):
-    model = load_model(os.path.join(args.out, args.env, "model.pt"))
+    try:
+        model = load_model(os.path.join(args.out, args.env, "model.pt"), args.env)
+    except ValueError as exc:
+        raise ValueError(f"{exc}; to train one: {training_command(args)}") from None
     envs = [gym.make(args.env) for _ in range(args.episodes)]
     totals, _, timed_out = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
     for env in envs:
@@ -638,8 +737,9 @@ def run_evaluation(args):
         def act(obs):
             with torch.no_grad():
                 return model.action_value(torch.as_tensor(obs, dtype=torch.float32))[0].numpy()
-        total = record_gif(args.env, act, args.record, seed=args.eval_seed)
-        print(f"recorded one episode (total reward {total:.1f}) to {args.record}")
+        total, steps = record_gif(args.env, act, args.record, seed=args.eval_seed)
+        print(f"recorded one whole episode (reset seed {args.eval_seed}, {steps} steps, total reward "
+              f"{total:.1f}) to {args.record}")
     target = TARGETS.get(args.env)
     return 0 if target is None or totals.mean() >= target else 1
 
@@ -647,11 +747,12 @@ def run_evaluation(args):
 def run_training(args):
     hyps = load_hyperparameters(args.env, args.config)
     hyps.update({name: getattr(args, name) for name in HYPERPARAMETERS if hasattr(args, name)})
+    folder = os.path.join(args.out, args.env)
+    note_overwrite([os.path.join(folder, name) for name in RUN_FILES])
     start = time.perf_counter()
     policy = train(env_id=args.env, save_dir=args.out, progress=not args.no_progress, **hyps)
     seconds = time.perf_counter() - start
     final = policy.history[-1]
-    folder = os.path.join(args.out, args.env)
     print(f"trained {args.env} in {seconds:.1f} s ({final['env_steps']} env steps); "
           f"last mean return {final['mean_return']:.1f}; saved {folder}/model.pt, metrics.csv, "
           f"learning_curve.png; evaluate with: python ppo.py --env {args.env} --eval")
@@ -664,10 +765,7 @@ def main(argv=None):
         check_env_id(args.env)
         return run_evaluation(args) if args.eval else run_training(args)
     except ValueError as exc:
-        message = str(exc)
-        if args.eval and message.startswith("no model at"):
-            message += f"; train it first: python ppo.py --env {args.env}"
-        fail(message)
+        fail(str(exc))
     except KeyboardInterrupt:
         fail("interrupted; nothing was saved for this run", code=130)
 

@@ -8,7 +8,10 @@ code's own earlier output.
 """
 import argparse
 import copy
+import io
 import math
+import os
+import pickle
 import subprocess
 import sys
 
@@ -20,6 +23,8 @@ import yaml
 
 import ppo
 from models import ActorCritic, ContinuousActorCritic
+
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 # --- GAE -------------------------------------------------------------------------------------
@@ -346,6 +351,24 @@ def test_evaluation_leaves_the_training_streams_and_mode_alone():
     assert np.array_equal(first, ppo.Evaluator("CartPole-v0", 4, seed=5)(policy))
 
 
+
+def test_target_kl_averages_every_minibatch_of_the_epoch(monkeypatch):
+    # 10 transitions in minibatches of 4 are 3 minibatches (4, 4, 2). Their approx-KL is scripted
+    # as 3.0, 0.1, 0.1: the epoch's mean 1.07 exceeds target_kl = 1, so the second epoch must not
+    # run; the mean of only the last two (0.1) would let it.
+    scripted = iter([3.0, 0.1, 0.1] * 2)
+    calls = []
+    real_terms = ppo.ppo_loss_terms
+
+    def terms_with_scripted_kl(*args):
+        calls.append(1)
+        return {**real_terms(*args), "approx_kl": torch.tensor(next(scripted))}
+
+    monkeypatch.setattr(ppo, "ppo_loss_terms", terms_with_scripted_kl)
+    ppo.train(env_id="CartPole-v0", epochs=1, num_envs=1, num_steps=10, minibatch_size=4, update_epochs=2,
+              target_kl=1.0, seed=0, save_dir=None, progress=False)
+    assert len(calls) == 3
+
 # --- saving, loading and the command line ----------------------------------------------------
 
 def test_saved_model_loads_with_plain_torch_load(tmp_path):
@@ -384,7 +407,7 @@ def run_cli(capsys, *argv):
     ("LunarLander-v2: {lr: 0.1}\n", ["--env", "CartPole-v0"], "no block for CartPole-v0"),
     ("CartPole-v0: {lr: 0.1\n", ["--env", "CartPole-v0"], "not valid YAML"),
     ("CartPole-v0: {learning_rate: 0.1}\n", ["--env", "CartPole-v0"], "unknown hyperparameter"),
-    (None, ["--env", "CartPole-v0", "--eval"], "train it first"),
+    (None, ["--env", "CartPole-v0", "--eval"], "to train one: python ppo.py --env CartPole-v0 --out "),
 ])
 def test_cli_errors_are_one_line(tmp_path, capsys, setup, argv, message):
     config = tmp_path / "hyps.yaml"
@@ -392,6 +415,23 @@ def test_cli_errors_are_one_line(tmp_path, capsys, setup, argv, message):
     code, err = run_cli(capsys, *argv, "--config", str(config), "--out", str(tmp_path))
     assert code != 0
     assert message in err and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "pass --config" not in err  # it was passed
+
+
+def test_yaml_errors_suggest_another_config_only_for_the_default_file(tmp_path):
+    with pytest.raises(ValueError, match="no block for Acrobot-v1 .*; add one or pass --config with another file"):
+        ppo.load_hyperparameters("Acrobot-v1")
+    chosen = tmp_path / "hyps.yaml"
+    chosen.write_text("CartPole-v0: {lr: 0.1}\n")
+    with pytest.raises(ValueError, match="no block for Acrobot-v1 .*; add one$"):
+        ppo.load_hyperparameters("Acrobot-v1", str(chosen))
+
+
+def test_cli_names_the_size_that_is_wrong(tmp_path, capsys):
+    config = tmp_path / "hyps.yaml"
+    config.write_text("CartPole-v0: {epochs: 1}\n")
+    code, err = run_cli(capsys, "--num_envs", "0", "--config", str(config), "--out", str(tmp_path))
+    assert code == 2 and err == "error: num_envs must be >= 1, got 0"
 
 
 def test_cli_rejects_bad_flag_values(capsys):
@@ -399,14 +439,63 @@ def test_cli_rejects_bad_flag_values(capsys):
     assert code == 2 and "--lr" in err
 
 
+
+@pytest.fixture(scope="module")
+def lunar_model(tmp_path_factory):
+    """A LunarLander-v2 model (state of size 8, 4 actions) as ppo.py saves one."""
+    folder = tmp_path_factory.mktemp("models")
+    ppo.train(env_id="LunarLander-v2", epochs=1, num_envs=1, num_steps=16, minibatch_size=16, seed=0,
+              save_dir=str(folder), progress=False)
+    return folder / "LunarLander-v2" / "model.pt"
+
+
+def model_file_bytes(kind, lunar_model):
+    if kind == "random bytes":
+        return np.random.default_rng(0).bytes(100)
+    if kind == "truncated":
+        return lunar_model.read_bytes()[:5000]
+    if kind == "foreign pickle":
+        return pickle.dumps({"weights": [0.5, 1.5]})
+    if kind == "foreign torch save":
+        buffer = io.BytesIO()
+        torch.save(torch.nn.Bilinear(2, 2, 2), buffer)
+        return buffer.getvalue()
+    return lunar_model.read_bytes()  # a good model, for another env
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("random bytes", "is not a model saved by torch.save: it is neither a torch archive nor a pickle"),
+    ("truncated", "is cut short or damaged: 5,000 bytes"),
+    ("foreign pickle", "is not a model saved by torch.save: it is a plain Python pickle"),
+    ("foreign torch save", "holds torch.nn.modules.linear.Bilinear, not one of this project's policies"),
+    ("other env", "is a policy for a state of size 8 and 4 discrete actions, while CartPole-v0 has a state "
+                  "of size 4 and 2 discrete actions"),
+])
+def test_unusable_model_files_get_one_line_errors(tmp_path, capsys, lunar_model, kind, message):
+    path = tmp_path / "CartPole-v0" / "model.pt"
+    path.parent.mkdir()
+    path.write_bytes(model_file_bytes(kind, lunar_model))
+    with pytest.raises(ValueError, match=message):
+        ppo.load_model(str(path), "CartPole-v0")
+    code, err = run_cli(capsys, "--env", "CartPole-v0", "--eval", "--out", str(tmp_path))
+    assert code == 2 and message in err and len(err.splitlines()) == 1
+    assert f"to train one: python ppo.py --env CartPole-v0 --out {tmp_path}" in err
+    assert "weights_only" not in err  # torch's advice to unpickle anything is never passed on
+
+
+def test_val_names_both_shapes_for_a_model_of_another_env(lunar_model):
+    with pytest.raises(ValueError, match="size 8 and 4 discrete actions, while CartPole-v0 has a state of size 4 and 2"):
+        ppo.val(ppo.load_model(str(lunar_model)), gym.make("CartPole-v0"), num_ep=1)
+
 # --- tune.py -------------------------------------------------------------------------------
 
 def test_tune_two_workers_share_one_sqlite_study(tmp_path):
     config = tmp_path / "hyperparameters.yaml"
     config.write_text(open(ppo.DEFAULT_CONFIG).read())
     storage = f"sqlite:///{tmp_path / 'study.db'}"
-    out = subprocess.run([sys.executable, "tune.py", "--env_id", "CartPole-v0", "--num_trials", "2",
-                          "--jobs", "2", "--seeds", "0", "--budget", "1024", "--storage", storage,
+    # tune.py by its own path, so the test passes whatever directory pytest starts in.
+    out = subprocess.run([sys.executable, os.path.join(HERE, "tune.py"), "--env_id", "CartPole-v0",
+                          "--num_trials", "2", "--jobs", "2", "--seeds", "0", "--budget", "1024", "--storage", storage,
                           "--config", str(config)], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     import optuna

@@ -28,12 +28,11 @@ import statistics  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    atomic_path, fail, nonnegative_int, plot_curve, positive_float, positive_int, record_gif,
-    seed_list, write_csv)
+    HelpFormatter, Progress, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve,
+    positive_float, positive_int, record_gif, seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
@@ -71,6 +70,14 @@ def sample_actions(probs):
     u = np.random.rand(len(probs), 1)
     # Rounding can leave the last cumulative probability a hair below u; clip to a valid index.
     return np.minimum((np.cumsum(probs, axis=1) < u).sum(axis=1), probs.shape[1] - 1)
+
+
+def policy_actor(theta, num_actions):
+    """act(state) -> an action drawn from pi_theta(. | state), for one state at a time."""
+    def act(state):
+        probs = utils.compute_action_distribution(theta, utils.extract_features(state, num_actions))
+        return int(sample_actions(probs)[0])
+    return act
 
 
 def sample(theta, env, N):
@@ -167,7 +174,8 @@ def parse_args():
         description="Natural Policy Gradient with random Fourier features on CartPole-v0 "
                     "(handout Section 1). Without --eval or --seeds: trains, saves theta to "
                     "learned_policy/NPG/expert_theta.npy, the per-iteration rewards to "
-                    "learned_policy/NPG/rewards.csv and the curve to answers/npg_curve.png.")
+                    "learned_policy/NPG/rewards.csv and the curve to answers/npg_curve.png.",
+        formatter_class=HelpFormatter)
     parser.add_argument("--N", type=positive_int, default=100,
                         help="trajectories sampled per NPG iteration (default: 100)")
     parser.add_argument("--T", type=positive_int, default=20,
@@ -185,9 +193,11 @@ def parse_args():
                            f"theta, print mean +- std and PASS/FAIL against {TARGET}")
     mode.add_argument("--seeds", type=seed_list, metavar="RANGE",
                       help="train once per seed (e.g. 0-19 or 0,4,7) and write every "
-                           "iteration's reward to answers/npg_seeds.csv; saves no theta")
+                           "iteration's reward to answers/npg_seeds.csv; saves no theta "
+                           "(default: one run, with --seed)")
     parser.add_argument("--record", metavar="PATH",
-                        help="with --eval: also save one episode of the policy as a GIF at PATH")
+                        help="with --eval: also save one whole episode of the policy as a GIF at "
+                             "PATH, reset with --seed (default: no GIF)")
     args = parser.parse_args()
     if args.record and not args.eval:
         parser.error("--record needs --eval")
@@ -195,15 +205,15 @@ def parse_args():
 
 
 def run_training(args):
+    note_overwrite([THETA_PATH, REWARDS_PATH, CURVE_PATH])
     np.random.seed(args.seed)
     episode_rewards, etas = [], []
-    with tqdm(total=args.T, desc="NPG", unit="iter") as bar:
-        for theta, mean_reward, eta in npg_iterations(args.N, args.T, args.delta, args.lamb):
-            bar.write(f"iteration {len(episode_rewards):2d}: mean reward {mean_reward:6.1f}  "
-                      f"eta {eta:.4f}")
-            episode_rewards.append(mean_reward)
-            etas.append(eta)
-            bar.update()
+    bar = Progress(npg_iterations(args.N, args.T, args.delta, args.lamb), "NPG", total=args.T,
+                   unit="iter")
+    for theta, mean_reward, eta in bar:
+        bar.set_postfix(mean_reward=f"{mean_reward:.1f}", eta=f"{eta:.4f}")
+        episode_rewards.append(mean_reward)
+        etas.append(eta)
     with atomic_path(THETA_PATH) as tmp:
         np.save(tmp, theta)
     write_csv(REWARDS_PATH, [{"iteration": t, "mean_reward": r, "eta": e}
@@ -219,20 +229,19 @@ def run_training(args):
 
 
 def run_seeds(args):
+    note_overwrite([SEEDS_PATH])
     rows, firsts, finals = [], [], []
-    with tqdm(total=len(args.seeds) * args.T, desc="NPG seeds", unit="iter") as bar:
-        for seed in args.seeds:
-            np.random.seed(seed)
-            rewards = []
-            for _, mean_reward, _ in npg_iterations(args.N, args.T, args.delta, args.lamb):
-                rewards.append(mean_reward)
-                bar.update()
-            rows += [{"seed": seed, "iteration": t, "mean_reward": r}
-                     for t, r in enumerate(rewards)]
-            firsts.append(first_above(rewards))
-            finals.append(rewards[-1])
-            bar.write(f"seed {seed:3d}: first above {TARGET} at iteration {firsts[-1]}, "
-                      f"final {finals[-1]:.1f}")
+    # A seed is a whole run: captured output gets a line per seed, with what that seed did.
+    bar = Progress(args.seeds, "NPG seeds", unit="seed", every=1)
+    for seed in bar:
+        np.random.seed(seed)
+        rewards = [mean_reward for _, mean_reward, _ in
+                   npg_iterations(args.N, args.T, args.delta, args.lamb)]
+        rows += [{"seed": seed, "iteration": t, "mean_reward": r}
+                 for t, r in enumerate(rewards)]
+        firsts.append(first_above(rewards))
+        finals.append(rewards[-1])
+        bar.set_postfix(seed=seed, first_above_target=firsts[-1], final=f"{finals[-1]:.1f}")
     write_csv(SEEDS_PATH, rows)
     reached = [t for t in firsts if t is not None]
     # A seed that never gets above the target counts as later than any that did.
@@ -252,17 +261,17 @@ def run_eval(args):
         fail(f"{os.path.relpath(THETA_PATH)} holds shape {theta.shape}, expected "
              f"({utils.NUM_FEATURES}, 1); run `python train_npg.py` again")
     np.random.seed(args.seed)
-    _, total_rewards = sample(theta, gym.make(ENV_ID), EVAL_EPISODES)
+    env = gym.make(ENV_ID)
+    _, total_rewards = sample(theta, env, EVAL_EPISODES)
     totals = [np.sum(r) for r in total_rewards]
     verdict = "PASS" if np.mean(totals) > TARGET else "FAIL"
     print(f"{os.path.relpath(THETA_PATH)} on {EVAL_EPISODES} fresh {ENV_ID} episodes: "
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
     if args.record:
-        def act(state):
-            probs = utils.compute_action_distribution(theta, utils.extract_features(state, 2))
-            return int(sample_actions(probs)[0])
-        total = record_gif(ENV_ID, act, args.record, seed=args.seed)
-        print(f"recorded one episode (total reward {total:.0f}) to {args.record}")
+        act = policy_actor(theta, env.action_space.n)
+        total, steps = record_gif(ENV_ID, act, args.record, seed=args.seed)
+        print(f"recorded one whole episode (reset seed {args.seed}, {steps} steps, total reward "
+              f"{total:.0f}) to {args.record}")
 
 
 def main():
