@@ -8,9 +8,15 @@
 Every trial, searched or given with --try, lands in the Optuna storage (default: the SQLite
 file tune.db here; nothing to install or start). Workers on one machine or many share a study
 by pointing --storage at one URL: sqlite:///tune.db locally, or
-postgresql://user:pass@host/db, mysql+pymysql://user:pass@host/db for a cluster. When a worker
-finishes, the record of every trial (config, score over seeds, training time) is rewritten
-under the `tuning_record` key of hyperparameters.yaml; the env blocks above it are untouched.
+postgresql+psycopg2://user:pass@host:port/db (python study_server.py starts such a server) or
+mysql+pymysql://user:pass@host/db for a cluster. When a worker finishes, the record of every
+trial (config, score over seeds, training time, worker) is rewritten under the `tuning_record`
+key of hyperparameters.yaml; the env blocks above it are untouched.
+
+A running trial sends a heartbeat every --heartbeat seconds. When a worker dies (its machine
+is switched off, the process is killed), its trial stops beating; the next worker to start a
+trial after --grace_period marks it failed and runs its configuration again. The record keeps
+the failed trial, with no score.
 
 A trial's objective is the mean over --seeds training seeds of the evaluation score (100 fresh
 episodes); its training time is recorded beside it. A trial whose first seed's learning curve
@@ -22,9 +28,14 @@ import fcntl
 import math
 import multiprocessing
 import os
+import random
+import socket
 import sys
+import time
+import warnings
 
 import optuna
+import sqlalchemy.exc
 import yaml
 
 import ppo
@@ -34,6 +45,13 @@ from experiments import run_seed, summarize
 DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
 # Env steps one training run of a trial may use (the number of iterations follows from it).
 DEFAULT_BUDGET = {"CartPole-v0": 60_000, "LunarLander-v2": 1_500_000, "Reacher-v4": 2_000_000}
+# Heartbeats and their retry have been "experimental" since Optuna 2.8; the warning would only add
+# noise to every worker's output.
+warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning,
+                        message="(RetryFailedTrialCallback|fail_stale_trials) is experimental")
+DEFAULT_HEARTBEAT = 60  # seconds between a running trial's heartbeats
+MAX_RETRIES = 2  # a configuration that takes its worker down every time is given up after this
+SCHEMA_ATTEMPTS = 5  # tries at opening a storage while other workers create its tables
 RECORD_MARKER = "# --- Tuning record: written by tune.py (python tune.py --write_record); do not edit. ---"
 
 
@@ -107,21 +125,41 @@ def record_runs(env_id, storage, config, runs, source):
         value=summarize(runs)["score_mean"], user_attrs=trial_attributes(config, runs, source)))
 
 
-def open_study(env_id, storage):
-    storage = optuna.storages.RDBStorage(storage, engine_kwargs={"connect_args": {"timeout": 60}}) \
-        if storage.startswith("sqlite") else storage
+def rdb_storage(url, heartbeat=None, grace_period=None):
+    """The storage at url; with heartbeat (seconds), a trial whose worker stopped beating for
+    grace_period seconds (default 2 x heartbeat) is failed and its configuration queued again.
+
+    Workers that meet a fresh database create Optuna's tables at the same moment: on PostgreSQL
+    all but one fail on a duplicate table or type, and then find the tables made on a new try.
+    """
+    engine_kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
+    for attempt in range(SCHEMA_ATTEMPTS):
+        try:
+            return optuna.storages.RDBStorage(
+                url, engine_kwargs=engine_kwargs, heartbeat_interval=heartbeat, grace_period=grace_period,
+                failed_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=MAX_RETRIES))
+        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError):
+            if attempt == SCHEMA_ATTEMPTS - 1:
+                raise
+            time.sleep(random.uniform(0.1, 1.0))  # apart, so the losers do not collide again
+
+
+def open_study(env_id, storage, heartbeat=None, grace_period=None):
     return optuna.create_study(
-        study_name=f"ppo-{env_id}", storage=storage, load_if_exists=True, direction="maximize",
+        study_name=f"ppo-{env_id}", storage=rdb_storage(storage, heartbeat, grace_period), load_if_exists=True,
+        direction="maximize",
         sampler=optuna.samplers.TPESampler(n_startup_trials=8),
         pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=30))
 
 
-def search_worker(env_id, storage, num_trials, seeds, budget):
+def search_worker(env_id, storage, num_trials, seeds, budget, heartbeat, grace_period):
     """One worker process: run num_trials trials of the shared study."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = open_study(env_id, storage)
+    study = open_study(env_id, storage, heartbeat, grace_period)
 
     def objective(trial):
+        # First, so that a trial lost with its worker still names the machine and process.
+        trial.set_user_attr("worker", f"{socket.gethostname()}:{os.getpid()}")
         config = sample_config(trial, env_id, budget)
         trial.set_user_attr("config", config)
         return evaluate_trial(trial, env_id, config, seeds)
@@ -149,17 +187,21 @@ def parse_overrides(pairs):
     return overrides
 
 
+RECORDED_STATES = {optuna.trial.TrialState.COMPLETE: "complete", optuna.trial.TrialState.PRUNED: "pruned",
+                   optuna.trial.TrialState.FAIL: "failed"}
+
+
 def record_rows(study):
     rows = []
     for trial in study.trials:
-        if trial.state not in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED):
+        if trial.state not in RECORDED_STATES:
             continue
         attrs = trial.user_attrs
         pruned = trial.state == optuna.trial.TrialState.PRUNED
         rows.append({
             "trial": trial.number,
             "source": attrs.get("source", "search"),
-            "state": trial.state.name.lower(),
+            "state": RECORDED_STATES[trial.state],
             # A pruned trial has no evaluation score; keep where its learning curve stood.
             "score_mean": None if pruned or trial.value is None else round(trial.value, 2),
             "pruned_at": ({"percent_of_budget": max(trial.intermediate_values),
@@ -169,6 +211,8 @@ def record_rows(study):
             "seeds_passed": attrs.get("passed"),
             "train_s_median": None if "train_s_median" not in attrs else round(attrs["train_s_median"], 1),
             "config": attrs.get("config"),
+            "worker": attrs.get("worker"),
+            "retry_of": trial.system_attrs.get("failed_trial"),  # set by RetryFailedTrialCallback
         })
     return rows
 
@@ -207,6 +251,11 @@ def main(argv=None):
     parser.add_argument("--budget", type=positive_int, help="env steps per training run "
                         f"(default per env: {DEFAULT_BUDGET})")
     parser.add_argument("--storage", default=DEFAULT_STORAGE, help="Optuna storage URL shared by all workers")
+    parser.add_argument("--heartbeat", type=positive_int, default=DEFAULT_HEARTBEAT,
+                        help=f"seconds between the heartbeats of a running trial (default: {DEFAULT_HEARTBEAT})")
+    parser.add_argument("--grace_period", type=positive_int,
+                        help="seconds without a heartbeat after which a trial counts as lost and is run "
+                        "again (default: twice --heartbeat)")
     parser.add_argument("--try", dest="given", nargs="+", metavar="NAME=VALUE",
                         help="score the committed block with these values changed, instead of searching")
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG, help="hyperparameters yaml (blocks and record)")
@@ -225,10 +274,13 @@ def main(argv=None):
                   f"median train {summary['train_s_median']:.1f} s")
         else:
             budget = args.budget or DEFAULT_BUDGET[args.env_id]
-            open_study(args.env_id, args.storage)  # tables made here: two workers making them at once collide
+            # The tables are made here, before this machine's workers start: SQLite has no retry for
+            # two workers making them at once.
+            open_study(args.env_id, args.storage)
             shares = [args.num_trials // args.jobs + (i < args.num_trials % args.jobs) for i in range(args.jobs)]
             workers = [multiprocessing.Process(target=search_worker,
-                                               args=(args.env_id, args.storage, n, seeds, budget))
+                                               args=(args.env_id, args.storage, n, seeds, budget,
+                                                     args.heartbeat, args.grace_period))
                        for n in shares if n > 0]
             for worker in workers:
                 worker.start()
