@@ -62,6 +62,8 @@ tuning_record:
     train_s_median: 7.0
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 1
     source: given
     state: complete
@@ -72,6 +74,8 @@ tuning_record:
     train_s_median: 11.0
     config: {epochs: 80, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 2
     source: given
     state: complete
@@ -82,6 +86,8 @@ tuning_record:
     train_s_median: 4.1
     config: {epochs: 60, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 64, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 3
     source: given
     state: complete
@@ -92,6 +98,8 @@ tuning_record:
     train_s_median: 6.6
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.002, num_steps: 128, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 4
     source: search
     state: complete
@@ -117,6 +125,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 58
+    worker: null
+    retry_of: null
   - trial: 5
     source: search
     state: pruned
@@ -142,6 +152,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 6
     source: search
     state: pruned
@@ -167,6 +179,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 7
     source: search
     state: pruned
@@ -192,6 +206,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 8
     source: search
     state: pruned
@@ -217,6 +233,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 9
     source: search
     state: pruned
@@ -242,6 +260,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 3
+    worker: null
+    retry_of: null
   - trial: 10
     source: search
     state: complete
@@ -267,6 +287,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 11
     source: search
     state: pruned
@@ -292,6 +314,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 12
     source: search
     state: pruned
@@ -317,6 +341,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 13
     source: search
     state: pruned
@@ -342,6 +368,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 14
     source: search
     state: pruned
@@ -367,6 +395,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 15
     source: search
     state: pruned
@@ -392,6 +422,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 16
     source: search
     state: pruned
@@ -417,6 +449,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 17
     source: search
     state: pruned
@@ -442,6 +476,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 18
     source: search
     state: pruned
@@ -467,6 +503,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 7
+    worker: null
+    retry_of: null
   - trial: 19
     source: search
     state: pruned
@@ -492,6 +530,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 234
+    worker: null
+    retry_of: null
   - trial: 20
     source: search
     state: pruned
@@ -517,6 +557,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 21
     source: search
     state: pruned
@@ -542,6 +584,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 22
     source: search
     state: pruned
@@ -567,6 +611,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 23
     source: search
     state: pruned
@@ -592,6 +638,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 24
     source: given
     state: complete
@@ -602,6 +650,8 @@ tuning_record:
     train_s_median: 6.3
     config: {epochs: 80, num_envs: 16, gamma: 0.995, gae_lambda: 0.98, lr: 0.001, num_steps: 64, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 25
     source: given
     state: complete
@@ -625,6 +675,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 26
     source: sweep ent_coef
     state: complete
@@ -648,6 +700,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 27
     source: sweep ent_coef
     state: complete
@@ -671,6 +725,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 28
     source: sweep ent_coef
     state: complete
@@ -694,6 +750,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 29
     source: sweep ent_coef
     state: complete
@@ -717,6 +775,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 30
     source: sweep vf_coef
     state: complete
@@ -740,6 +800,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 31
     source: sweep vf_coef
     state: complete
@@ -763,6 +825,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 32
     source: sweep vf_coef
     state: complete
@@ -786,6 +850,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 33
     source: sweep vf_coef
     state: complete
@@ -809,6 +875,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   LunarLander-v2:
   - trial: 1
     source: given
@@ -820,6 +888,8 @@ tuning_record:
     train_s_median: 69.1
     config: {epochs: 150, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 2
     source: given
     state: complete
@@ -830,6 +900,8 @@ tuning_record:
     train_s_median: 84.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 3
     source: sweep obs_norm
     state: complete
@@ -840,6 +912,8 @@ tuning_record:
     train_s_median: 95.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: false}
+    worker: null
+    retry_of: null
   - trial: 4
     source: sweep vf_coef
     state: complete
@@ -850,6 +924,8 @@ tuning_record:
     train_s_median: 104.2
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.25, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 5
     source: sweep ent_coef
     state: complete
@@ -860,6 +936,8 @@ tuning_record:
     train_s_median: 95.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 6
     source: sweep vf_coef
     state: complete
@@ -870,6 +948,8 @@ tuning_record:
     train_s_median: 91.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 7
     source: sweep ent_coef
     state: complete
@@ -880,6 +960,8 @@ tuning_record:
     train_s_median: 91.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 8
     source: sweep ent_coef
     state: complete
@@ -890,6 +972,8 @@ tuning_record:
     train_s_median: 94.6
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 9
     source: sweep ent_coef
     state: complete
@@ -900,6 +984,8 @@ tuning_record:
     train_s_median: 93.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 10
     source: sweep vf_coef
     state: complete
@@ -910,6 +996,8 @@ tuning_record:
     train_s_median: 89.3
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 1.0, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 11
     source: sweep vf_coef
     state: complete
@@ -920,6 +1008,8 @@ tuning_record:
     train_s_median: 83.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   Reacher-v4:
   - trial: 0
     source: given
@@ -932,6 +1022,8 @@ tuning_record:
     config: {epochs: 100, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 1
     source: given
     state: complete
@@ -943,6 +1035,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 2
     source: benchmark (bench_ppo.py)
     state: complete
@@ -954,6 +1048,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 3
     source: benchmark (bench_ppo.py)
     state: complete
@@ -965,6 +1061,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 4
     source: sweep ent_coef
     state: complete
@@ -976,6 +1074,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 5
     source: sweep ent_coef
     state: complete
@@ -987,6 +1087,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 6
     source: sweep ent_coef
     state: complete
@@ -998,6 +1100,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 7
     source: sweep vf_coef
     state: complete
@@ -1009,6 +1113,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.25, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 8
     source: sweep ent_coef
     state: complete
@@ -1020,6 +1126,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 9
     source: sweep vf_coef
     state: complete
@@ -1031,6 +1139,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 10
     source: sweep obs_norm
     state: complete
@@ -1042,6 +1152,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: false, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 11
     source: sweep vf_coef
     state: complete
@@ -1053,6 +1165,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 1.0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 12
     source: sweep init_log_std
     state: complete
@@ -1064,6 +1178,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: 0.0}
+    worker: null
+    retry_of: null
   - trial: 13
     source: sweep reward_scale
     state: complete
@@ -1075,6 +1191,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: false,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 14
     source: sweep vf_coef
     state: complete
@@ -1086,3 +1204,5 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
