@@ -74,6 +74,8 @@ tuning_record:
     train_s_median: 7.0
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 1
     source: given
     state: complete
@@ -84,6 +86,8 @@ tuning_record:
     train_s_median: 11.0
     config: {epochs: 80, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 2
     source: given
     state: complete
@@ -94,6 +98,8 @@ tuning_record:
     train_s_median: 4.1
     config: {epochs: 60, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 64, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 3
     source: given
     state: complete
@@ -104,6 +110,8 @@ tuning_record:
     train_s_median: 6.6
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.002, num_steps: 128, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true}
+    worker: null
+    retry_of: null
   - trial: 4
     source: search
     state: complete
@@ -129,6 +137,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 58
+    worker: null
+    retry_of: null
   - trial: 5
     source: search
     state: pruned
@@ -154,6 +164,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 6
     source: search
     state: pruned
@@ -179,6 +191,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 7
     source: search
     state: pruned
@@ -204,6 +218,8 @@ tuning_record:
       obs_norm: false
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 8
     source: search
     state: pruned
@@ -229,6 +245,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 9
     source: search
     state: pruned
@@ -254,6 +272,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 3
+    worker: null
+    retry_of: null
   - trial: 10
     source: search
     state: complete
@@ -279,6 +299,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 11
     source: search
     state: pruned
@@ -304,6 +326,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 12
     source: search
     state: pruned
@@ -329,6 +353,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 13
     source: search
     state: pruned
@@ -354,6 +380,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 14
     source: search
     state: pruned
@@ -379,6 +407,8 @@ tuning_record:
       obs_norm: true
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 15
     source: search
     state: pruned
@@ -404,6 +434,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 16
     source: search
     state: pruned
@@ -429,6 +461,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 117
+    worker: null
+    retry_of: null
   - trial: 17
     source: search
     state: pruned
@@ -454,6 +488,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 18
     source: search
     state: pruned
@@ -479,6 +515,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 7
+    worker: null
+    retry_of: null
   - trial: 19
     source: search
     state: pruned
@@ -504,6 +542,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 234
+    worker: null
+    retry_of: null
   - trial: 20
     source: search
     state: pruned
@@ -529,6 +569,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 21
     source: search
     state: pruned
@@ -554,6 +596,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 22
     source: search
     state: pruned
@@ -579,6 +623,8 @@ tuning_record:
       obs_norm: false
       reward_scale: true
       epochs: 29
+    worker: null
+    retry_of: null
   - trial: 23
     source: search
     state: pruned
@@ -604,6 +650,8 @@ tuning_record:
       obs_norm: true
       reward_scale: false
       epochs: 14
+    worker: null
+    retry_of: null
   - trial: 24
     source: given
     state: complete
@@ -614,6 +662,8 @@ tuning_record:
     train_s_median: 6.3
     config: {epochs: 80, num_envs: 16, gamma: 0.995, gae_lambda: 0.98, lr: 0.001, num_steps: 64, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 25
     source: given
     state: complete
@@ -637,6 +687,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 26
     source: sweep ent_coef
     state: complete
@@ -660,6 +712,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 27
     source: sweep ent_coef
     state: complete
@@ -683,6 +737,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 28
     source: sweep ent_coef
     state: complete
@@ -706,6 +762,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 29
     source: sweep ent_coef
     state: complete
@@ -729,6 +787,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 30
     source: sweep vf_coef
     state: complete
@@ -752,6 +812,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 31
     source: sweep vf_coef
     state: complete
@@ -775,6 +837,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 32
     source: sweep vf_coef
     state: complete
@@ -798,6 +862,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   - trial: 33
     source: sweep vf_coef
     state: complete
@@ -821,6 +887,8 @@ tuning_record:
       anneal_lr: true
       obs_norm: true
       hidden_sizes: [128, 128]
+    worker: null
+    retry_of: null
   LunarLander-v2:
   - trial: 1
     source: given
@@ -832,6 +900,8 @@ tuning_record:
     train_s_median: 69.1
     config: {epochs: 150, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 2
     source: given
     state: complete
@@ -842,6 +912,8 @@ tuning_record:
     train_s_median: 84.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 3
     source: sweep obs_norm
     state: complete
@@ -852,6 +924,8 @@ tuning_record:
     train_s_median: 95.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: false}
+    worker: null
+    retry_of: null
   - trial: 4
     source: sweep vf_coef
     state: complete
@@ -862,6 +936,8 @@ tuning_record:
     train_s_median: 104.2
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.25, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 5
     source: sweep ent_coef
     state: complete
@@ -872,6 +948,8 @@ tuning_record:
     train_s_median: 95.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 6
     source: sweep vf_coef
     state: complete
@@ -882,6 +960,8 @@ tuning_record:
     train_s_median: 91.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 7
     source: sweep ent_coef
     state: complete
@@ -892,6 +972,8 @@ tuning_record:
     train_s_median: 91.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 8
     source: sweep ent_coef
     state: complete
@@ -902,6 +984,8 @@ tuning_record:
     train_s_median: 94.6
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 9
     source: sweep ent_coef
     state: complete
@@ -912,6 +996,8 @@ tuning_record:
     train_s_median: 93.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 10
     source: sweep vf_coef
     state: complete
@@ -922,6 +1008,8 @@ tuning_record:
     train_s_median: 89.3
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 1.0, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   - trial: 11
     source: sweep vf_coef
     state: complete
@@ -932,6 +1020,8 @@ tuning_record:
     train_s_median: 83.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.005, vf_coef: 0, update_epochs: 8, anneal_lr: true, obs_norm: true}
+    worker: null
+    retry_of: null
   Reacher-v4:
   - trial: 0
     source: given
@@ -944,6 +1034,8 @@ tuning_record:
     config: {epochs: 100, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 1
     source: given
     state: complete
@@ -955,6 +1047,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 2
     source: benchmark (bench_ppo.py)
     state: complete
@@ -966,6 +1060,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 3
     source: benchmark (bench_ppo.py)
     state: complete
@@ -977,6 +1073,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 4
     source: sweep ent_coef
     state: complete
@@ -988,6 +1086,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 5
     source: sweep ent_coef
     state: complete
@@ -999,6 +1099,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.001, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 6
     source: sweep ent_coef
     state: complete
@@ -1010,6 +1112,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.01, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 7
     source: sweep vf_coef
     state: complete
@@ -1021,6 +1125,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.25, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 8
     source: sweep ent_coef
     state: complete
@@ -1032,6 +1138,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.05, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 9
     source: sweep vf_coef
     state: complete
@@ -1043,6 +1151,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 10
     source: sweep obs_norm
     state: complete
@@ -1054,6 +1164,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: false, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 11
     source: sweep vf_coef
     state: complete
@@ -1065,6 +1177,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 1.0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 12
     source: sweep init_log_std
     state: complete
@@ -1076,6 +1190,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: 0.0}
+    worker: null
+    retry_of: null
   - trial: 13
     source: sweep reward_scale
     state: complete
@@ -1087,6 +1203,8 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0.5, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: false,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
   - trial: 14
     source: sweep vf_coef
     state: complete
@@ -1098,3 +1216,5 @@ tuning_record:
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
       clip_ratio: 0.2, ent_coef: 0.0, vf_coef: 0, update_epochs: 10, anneal_lr: true, obs_norm: true, reward_scale: true,
       init_log_std: -1.0}
+    worker: null
+    retry_of: null
