@@ -194,6 +194,124 @@ def explained_variance(predicted, target):
     return float("nan") if var_target == 0 else float(1 - (target - predicted).var() / var_target)
 
 
+class RolloutBuffer:
+    """One rollout of num_steps x num_envs transitions, as preallocated (num_steps, num_envs, ...)
+    tensors; `values` has the extra row num_steps for the bootstrap V(s_T)."""
+
+    def __init__(self, num_steps, num_envs, obs_shape, act_shape, discrete):
+        self.states = torch.zeros((num_steps, num_envs) + obs_shape)
+        self.actions = torch.zeros((num_steps, num_envs) + act_shape,
+                                   dtype=torch.long if discrete else torch.float32)
+        self.logprobs = torch.zeros((num_steps, num_envs))
+        self.rewards = torch.zeros((num_steps, num_envs))
+        self.dones = torch.zeros((num_steps, num_envs))
+        self.values = torch.zeros((num_steps + 1, num_envs))
+
+    def flatten(self, advantages, returns):
+        """The rollout as one batch of num_steps * num_envs rows, for the update."""
+        n = self.rewards.numel()
+        return {"states": self.states.reshape((n,) + self.states.shape[2:]),
+                "actions": self.actions.reshape((n,) + self.actions.shape[2:]),
+                "logprobs": self.logprobs.reshape(-1), "advantages": advantages.reshape(-1),
+                "returns": returns.reshape(-1), "values": self.values[:-1].reshape(-1)}
+
+
+class EpisodeTracker:
+    """Total reward of the episodes running in each env, and of the last 100 that ended."""
+
+    def __init__(self, num_envs):
+        self.running = np.zeros(num_envs)
+        self.recent = collections.deque(maxlen=100)
+        self.ended = 0
+
+    def step(self, reward, done):
+        self.running += reward
+        self.recent.extend(self.running[done])
+        self.ended += int(done.sum())
+        self.running[done] = 0.0
+
+    def mean_return(self):
+        return float(np.mean(self.recent)) if self.recent else float("nan")
+
+
+class RewardScaler:
+    """Divides rewards by the running std of each env's discounted return (reward_scale)."""
+
+    def __init__(self, num_envs, gamma):
+        self.gamma, self.statistics = gamma, RunningMeanStd()
+        self.discounted_return = np.zeros(num_envs)
+
+    def __call__(self, reward, done):
+        self.discounted_return = self.discounted_return * self.gamma + reward
+        self.statistics.update(self.discounted_return)
+        self.discounted_return[done] = 0.0
+        return reward / np.sqrt(self.statistics.var.item() + 1e-8)
+
+
+def collect_rollout(policy, envs, next_obs, buffer, episodes, gamma, reward_scaler=None):
+    """Fill `buffer` with num_steps transitions of every env, then its bootstrap row.
+
+    next_obs is the observation each env is in (num_envs, *obs_shape); the one after the
+    rollout is returned. rewards[t] holds r_t, scaled if reward_scaler is given, plus
+    gamma V(s_final) where an episode was cut by its time limit; dones[t] is 1 where an episode
+    ended after step t; values[num_steps] is V of the returned observation.
+    """
+    for step in range(buffer.rewards.shape[0]):
+        obs = torch.as_tensor(next_obs, dtype=torch.float32)
+        with torch.no_grad():
+            action, logprob, _, value = policy.action_value(obs)
+        buffer.states[step], buffer.actions[step], buffer.logprobs[step], buffer.values[step] = (
+            obs, action, logprob, value)
+
+        next_obs, reward, terminated, truncated, info = envs.step(action.numpy())
+        done = terminated | truncated
+        episodes.step(reward, done)
+        if reward_scaler is not None:
+            reward = reward_scaler(reward, done)
+        # A time-limit truncation is not a terminal state: the return goes on past the cut,
+        # so bootstrap with the value of the true final observation (autoreset replaced it).
+        truncated_only = truncated & ~terminated
+        if truncated_only.any():
+            final_obs = np.stack(info["final_observation"][truncated_only])
+            with torch.no_grad():
+                final_values = policy.value(torch.as_tensor(final_obs, dtype=torch.float32))
+            reward = reward.astype(np.float64)
+            reward[truncated_only] += gamma * final_values.numpy()
+        buffer.rewards[step] = torch.as_tensor(reward)
+        buffer.dones[step] = torch.as_tensor(done)
+    with torch.no_grad():
+        buffer.values[-1] = policy.value(torch.as_tensor(next_obs, dtype=torch.float32))
+    return next_obs
+
+
+def update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_ratio, ent_coef,
+                  vf_coef, max_grad_norm, norm_adv=True, target_kl=None):
+    """update_epochs passes of Adam steps on ppo_loss over shuffled minibatches of `batch`
+    (`RolloutBuffer.flatten`); returns each loss term and diagnostic averaged over the steps."""
+    batch_size = len(batch["returns"])
+    minibatches = -(-batch_size // minibatch_size)  # per epoch; the last may be smaller
+    stats = collections.defaultdict(list)
+    for _ in range(update_epochs):
+        order = torch.randperm(batch_size)
+        for begin in range(0, batch_size, minibatch_size):
+            idx = order[begin:begin + minibatch_size]
+            mb_advantages = batch["advantages"][idx]
+            if norm_adv and len(idx) > 1:
+                mb_advantages = (mb_advantages - mb_advantages.mean()) / (mb_advantages.std() + 1e-8)
+            terms = ppo_loss_terms(policy, batch["states"][idx], batch["actions"][idx], mb_advantages,
+                                   batch["logprobs"][idx], batch["returns"][idx], clip_ratio, ent_coef, vf_coef)
+            optimizer.zero_grad()
+            terms["loss"].backward()
+            nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
+            optimizer.step()
+            for name, term in terms.items():
+                stats[name].append(term.detach())
+        if target_kl is not None and torch.stack(stats["approx_kl"][-minibatches:]).mean() > target_kl:
+            break
+    # One reduction per iteration: a .item() per minibatch would wait on every step.
+    return {name: torch.stack(values).mean().item() for name, values in stats.items() if name != "loss"}
+
+
 def train(
     env_id="CartPole-v0",
     epochs=500,
@@ -263,7 +381,6 @@ def train(
     """
     check_env_id(env_id)
     batch_size = num_steps * num_envs
-    minibatches = -(-batch_size // minibatch_size)  # per epoch; the last may be smaller
     sizes = dict(epochs=epochs, num_envs=num_envs, num_steps=num_steps,
                  minibatch_size=minibatch_size, update_epochs=update_epochs, eval_episodes=eval_episodes)
     for name, size in sizes.items():
@@ -279,27 +396,16 @@ def train(
     envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
     policy = make_policy(envs, tuple(hidden_sizes), obs_norm, init_log_std)
     optimizer = Adam(policy.parameters(), lr=lr, eps=1e-5)
-    return_scaler = RunningMeanStd() if reward_scale else None
-
-    obs_shape, act_shape = envs.single_observation_space.shape, envs.single_action_space.shape
-    discrete = isinstance(envs.single_action_space, gym.spaces.Discrete)
-    states = torch.zeros((num_steps, num_envs) + obs_shape)
-    actions = torch.zeros((num_steps, num_envs) + act_shape, dtype=torch.long if discrete else torch.float32)
-    logprobs = torch.zeros((num_steps, num_envs))
-    rewards = torch.zeros((num_steps, num_envs))
-    dones = torch.zeros((num_steps, num_envs))
-    values = torch.zeros((num_steps + 1, num_envs))
-
-    next_obs, _ = envs.reset(seed=seed)
+    buffer = RolloutBuffer(num_steps, num_envs, envs.single_observation_space.shape,
+                           envs.single_action_space.shape,
+                           isinstance(envs.single_action_space, gym.spaces.Discrete))
+    episodes = EpisodeTracker(num_envs)
+    reward_scaler = RewardScaler(num_envs, gamma) if reward_scale else None
     evaluator = Evaluator(env_id, eval_episodes, seed) if eval_every else None
-    if eval_from is None:
-        eval_from = TARGETS.get(env_id, -np.inf)
+    eval_from = TARGETS.get(env_id, -np.inf) if eval_from is None else eval_from
     best_score, best_state = -np.inf, None
-    episode_return = np.zeros(num_envs)
-    discounted_return = np.zeros(num_envs)  # what reward_scale divides by the std of
-    recent_returns = collections.deque(maxlen=100)
-    episodes_done, env_steps, start = 0, 0, time.perf_counter()
-    history = []
+    next_obs, _ = envs.reset(seed=seed)
+    history, start = [], time.perf_counter()
 
     bar = Progress(range(1, epochs + 1), env_id, unit="iter", enabled=progress, leave=False)
     for iteration in bar:
@@ -307,76 +413,22 @@ def train(
         if anneal_lr:
             optimizer.lr = lr * (1 - (iteration - 1) / epochs)
 
-        # 1. Collect num_steps x num_envs transitions with the current policy.
+        # 1. Collect num_steps x num_envs transitions with the current policy, bootstrap the last.
         policy.train()
-        for step in range(num_steps):
-            obs = torch.as_tensor(next_obs, dtype=torch.float32)
-            with torch.no_grad():
-                action, logprob, _, value = policy.action_value(obs)
-            states[step], actions[step], logprobs[step], values[step] = obs, action, logprob, value
-
-            next_obs, reward, terminated, truncated, info = envs.step(action.numpy())
-            episode_return += reward
-            done = terminated | truncated
-            for i in np.flatnonzero(done):
-                recent_returns.append(episode_return[i])
-            episodes_done += int(done.sum())
-            episode_return[done] = 0.0
-
-            if return_scaler is not None:
-                discounted_return = discounted_return * gamma + reward
-                return_scaler.update(discounted_return)
-                reward = reward / np.sqrt(return_scaler.var.item() + 1e-8)
-                discounted_return[done] = 0.0
-            # A time-limit truncation is not a terminal state: the return goes on past the cut,
-            # so bootstrap with the value of the true final observation (autoreset replaced it).
-            truncated_only = truncated & ~terminated
-            if truncated_only.any():
-                final_obs = np.stack(info["final_observation"][truncated_only])
-                with torch.no_grad():
-                    final_values = policy.value(torch.as_tensor(final_obs, dtype=torch.float32))
-                reward = reward.astype(np.float64)
-                reward[truncated_only] += gamma * final_values.numpy()
-            rewards[step] = torch.as_tensor(reward)
-            dones[step] = torch.as_tensor(done)
-        env_steps += batch_size
-
+        next_obs = collect_rollout(policy, envs, next_obs, buffer, episodes, gamma, reward_scaler)
         collect_end = time.perf_counter()
 
-        # 2. Bootstrap the last state, then GAE.
-        with torch.no_grad():
-            values[num_steps] = policy.value(torch.as_tensor(next_obs, dtype=torch.float32))
-        advantages, returns = compute_gae_returns(rewards, values, dones, gamma, gae_lambda)
-
-        # 3. Flatten and optimise: update_epochs passes over shuffled minibatches.
-        b_states = states.reshape((batch_size,) + obs_shape)
-        b_actions = actions.reshape((batch_size,) + act_shape)
-        b_logprobs, b_advantages = logprobs.reshape(-1), advantages.reshape(-1)
-        b_returns, b_values = returns.reshape(-1), values[:-1].reshape(-1)
-        stats = collections.defaultdict(list)
-        for _ in range(update_epochs):
-            order = torch.randperm(batch_size)
-            for begin in range(0, batch_size, minibatch_size):
-                idx = order[begin:begin + minibatch_size]
-                mb_advantages = b_advantages[idx]
-                if norm_adv and len(idx) > 1:
-                    mb_advantages = (mb_advantages - mb_advantages.mean()) / (mb_advantages.std() + 1e-8)
-                terms = ppo_loss_terms(policy, b_states[idx], b_actions[idx], mb_advantages,
-                                       b_logprobs[idx], b_returns[idx], clip_ratio, ent_coef, vf_coef)
-                optimizer.zero_grad()
-                terms["loss"].backward()
-                nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
-                optimizer.step()
-                for name, term in terms.items():
-                    stats[name].append(term.detach())
-            if target_kl is not None and torch.stack(stats["approx_kl"][-minibatches:]).mean() > target_kl:
-                break
+        # 2. GAE, then update_epochs passes over shuffled minibatches of the flattened rollout.
+        advantages, returns = compute_gae_returns(buffer.rewards, buffer.values, buffer.dones, gamma, gae_lambda)
+        batch = buffer.flatten(advantages, returns)
+        stats = update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_ratio, ent_coef,
+                              vf_coef, max_grad_norm, norm_adv, target_kl)
         # Statistics change between iterations only, so stored log-probs match the update's.
-        policy.update_obs_norm(b_states)
+        policy.update_obs_norm(batch["states"])
         update_end = time.perf_counter()
 
-        # 4. Evaluate on fresh episodes: keep the best policy, stop once one reaches stop_score.
-        mean_return = float(np.mean(recent_returns)) if recent_returns else float("nan")
+        # 3. Evaluate on fresh episodes: keep the best policy, stop once one reaches stop_score.
+        mean_return = episodes.mean_return()
         eval_score = float("nan")
         if evaluator is not None and (iteration == epochs or (
                 iteration % eval_every == 0 and mean_return >= eval_from)):
@@ -384,10 +436,12 @@ def train(
             if eval_score > best_score:
                 best_score, best_state = eval_score, copy.deepcopy(policy.state_dict())
         now = time.perf_counter()
+
+        # 4. Log.
         metrics = {
             "iteration": iteration,
-            "env_steps": env_steps,
-            "episodes": episodes_done,
+            "env_steps": iteration * batch_size,
+            "episodes": episodes.ended,
             "mean_return": mean_return,
             "eval_score": eval_score,
             "eval_steps": evaluator.steps if evaluator is not None else 0,
@@ -397,8 +451,8 @@ def train(
             "eval_s": now - update_end,
             "wall_s": now - start,
             "lr": optimizer.lr,
-            **{name: torch.stack(vals).mean().item() for name, vals in stats.items() if name != "loss"},
-            "explained_variance": explained_variance(b_values, b_returns),
+            **stats,
+            "explained_variance": explained_variance(batch["values"], batch["returns"]),
         }
         history.append(metrics)
         bar.set_postfix(mean_return=f"{metrics['mean_return']:.1f}", steps_s=f"{metrics['steps_per_s']:.0f}")

@@ -281,6 +281,106 @@ def test_truncation_is_bootstrapped_and_termination_is_not():
     assert learned_value("ConstantRewardTerminated-v0", gamma) == pytest.approx(expected, rel=0.05)
 
 
+# --- the trainer's stages, each alone ------------------------------------------------------------
+
+def rollout_on(env_id, num_steps, num_envs=2, gamma=0.9, reward_scaler=None, seed=0):
+    envs = gym.vector.SyncVectorEnv([ppo.make_env(env_id) for _ in range(num_envs)])
+    torch.manual_seed(seed)
+    policy = ppo.make_policy(envs)
+    with torch.no_grad():
+        policy.critic[-1].bias.fill_(0.7)  # a fresh critic says 0 at a zero observation: too easy to miss
+    buffer = ppo.RolloutBuffer(num_steps, num_envs, envs.single_observation_space.shape,
+                               envs.single_action_space.shape, True)
+    episodes = ppo.EpisodeTracker(num_envs)
+    next_obs, _ = envs.reset(seed=seed)
+    next_obs = ppo.collect_rollout(policy, envs, next_obs, buffer, episodes, gamma, reward_scaler)
+    return policy, buffer, episodes, next_obs
+
+
+def test_collect_rollout_bootstraps_truncations_and_the_last_state():
+    gamma = 0.9
+    policy, buffer, episodes, next_obs = rollout_on("ConstantRewardTruncated-v0", num_steps=12, gamma=gamma)
+    v = policy.value(torch.zeros(1)).item()  # the env's one observation
+    assert v == pytest.approx(0.7)
+    # Episodes are cut by the time limit after steps 4 and 9: reward 1 + gamma V there, 1 elsewhere.
+    expected = np.ones((12, 2))
+    expected[[4, 9]] += gamma * v
+    np.testing.assert_allclose(buffer.rewards.numpy(), expected, rtol=1e-6)
+    assert buffer.dones[:, 0].nonzero().flatten().tolist() == [4, 9]
+    np.testing.assert_allclose(buffer.values[-1].numpy(), [v, v], rtol=1e-6)  # the bootstrap row
+    np.testing.assert_allclose(buffer.values[:-1].numpy(), np.full((12, 2), v), rtol=1e-6)
+    assert episodes.ended == 4 and list(episodes.recent) == [5.0] * 4
+
+
+def test_collect_rollout_stores_what_it_saw_and_did():
+    policy, buffer, _, next_obs = rollout_on("CartPole-v0", num_steps=6, seed=3)
+    # Replay the stored actions on fresh envs with the same seeds: the same observations follow.
+    envs = [gym.make("CartPole-v0") for _ in range(2)]
+    obs = [env.reset(seed=3 + i)[0] for i, env in enumerate(envs)]
+    for t in range(6):
+        for i, env in enumerate(envs):
+            np.testing.assert_allclose(buffer.states[t, i].numpy(), obs[i], rtol=1e-6)
+            obs[i], _, terminated, truncated, _ = env.step(int(buffer.actions[t, i]))
+            assert not (terminated or truncated)
+    np.testing.assert_allclose(next_obs, np.stack(obs), rtol=1e-6)
+    _, logprobs, _, values = policy.action_value(buffer.states.reshape(-1, 4), buffer.actions.reshape(-1))
+    torch.testing.assert_close(buffer.logprobs.reshape(-1), logprobs.detach())
+    torch.testing.assert_close(buffer.values[:-1].reshape(-1), values.detach())
+
+
+def test_reward_scaler_divides_by_the_std_of_the_discounted_return():
+    gamma = 0.9
+    scaler = ppo.RewardScaler(num_envs=1, gamma=gamma)
+    rewards, returns, discounted = [1.0, 2.0, -1.0, 0.5, 3.0], [], 0.0
+    for r in rewards:
+        discounted = gamma * discounted + r
+        returns.append(discounted)
+        scaled = scaler(np.array([r]), np.array([False]))
+        # RunningMeanStd starts as a pseudo-sample of weight 1e-4 with mean 0 and variance 1: the
+        # variance of the returns so far pooled with it, in closed form.
+        x, prior = np.array(returns), 1e-4
+        mean = x.sum() / (len(x) + prior)
+        var = (((x - mean) ** 2).sum() + prior * (1 + mean**2)) / (len(x) + prior)
+        np.testing.assert_allclose(scaled, [r / np.sqrt(var + 1e-8)], rtol=1e-6)
+
+
+def reference_update(policy, batch, update_epochs, minibatch_size, clip_ratio, ent_coef, vf_coef, max_grad_norm):
+    """update_policy written as the loops the handout describes, with torch.optim.Adam."""
+    optimizer = torch.optim.Adam(policy.parameters(), lr=1e-3, eps=1e-5)
+    n = len(batch["returns"])
+    for _ in range(update_epochs):
+        order = torch.randperm(n)
+        for begin in range(0, n, minibatch_size):
+            idx = order[begin:begin + minibatch_size]
+            adv = batch["advantages"][idx]
+            adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+            loss = ppo.ppo_loss(policy, batch["states"][idx], batch["actions"][idx], adv,
+                                batch["logprobs"][idx], batch["returns"][idx], clip_ratio, ent_coef, vf_coef)
+            optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
+            optimizer.step()
+
+
+def test_update_policy_takes_the_clipped_adam_steps_of_the_loss():
+    torch.manual_seed(0)
+    policy = ActorCritic(4, 2)
+    states, actions = torch.randn(12, 4), torch.randint(0, 2, (12,))
+    with torch.no_grad():
+        _, logprobs, _, values = policy.action_value(states, actions)
+    batch = {"states": states, "actions": actions, "logprobs": logprobs + 0.1 * torch.randn(12),
+             "advantages": torch.randn(12), "returns": values + torch.randn(12), "values": values}
+    reference = copy.deepcopy(policy)
+    args = dict(update_epochs=3, minibatch_size=5, clip_ratio=0.2, ent_coef=0.01, vf_coef=0.5, max_grad_norm=0.3)
+    torch.manual_seed(1)
+    stats = ppo.update_policy(policy, ppo.Adam(policy.parameters(), lr=1e-3, eps=1e-5), batch, **args)
+    torch.manual_seed(1)
+    reference_update(reference, batch, **args)
+    for ours, theirs in zip(policy.parameters(), reference.parameters()):
+        torch.testing.assert_close(ours, theirs, rtol=1e-5, atol=1e-6)
+    assert set(stats) == {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction"}
+
+
 # --- the optimiser ---------------------------------------------------------------------------
 
 def test_adam_matches_torch_optim_adam():
