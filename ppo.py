@@ -339,6 +339,7 @@ def train(
     eval_episodes=100,
     eval_from=None,
     stop_score=None,
+    confirm_stop=False,
     num_threads=1,
     save_dir="learned_policy",
     progress=True,
@@ -358,6 +359,8 @@ def train(
                      end with the stochastic policy, as `val` runs them
       eval_from      rolling training mean from which to evaluate (None: the handout's target)
       stop_score     stop at the first evaluation whose mean reaches it (None: run all epochs)
+      confirm_stop   before stopping, evaluate again on as many fresh episodes, and stop only
+                     if the mean over both still reaches stop_score
     Beyond the handout's arguments:
       hidden_sizes   widths of the actor's and the critic's hidden layers
       anneal_lr      decay the learning rate linearly to 0 over the iterations
@@ -432,7 +435,12 @@ def train(
         eval_score = float("nan")
         if evaluator is not None and (iteration == epochs or (
                 iteration % eval_every == 0 and mean_return >= eval_from)):
-            eval_score = float(evaluator(policy).mean())
+            totals = evaluator(policy)
+            if confirm_stop and stop_score is not None and totals.mean() >= stop_score:
+                # The first evaluation to clear stop_score is biased upwards, because it was picked
+                # for clearing it; fresh episodes are not.
+                totals = np.concatenate([totals, evaluator(policy)])
+            eval_score = float(totals.mean())
             if eval_score > best_score:
                 best_score, best_state = eval_score, copy.deepcopy(policy.state_dict())
         now = time.perf_counter()
@@ -680,6 +688,8 @@ HYPERPARAMETERS = {
     "eval_episodes": (int, "episodes per evaluation during training"),
     "eval_from": (_optional_float, "rolling training mean from which evaluations start (none: the target)"),
     "stop_score": (_optional_float, "stop training at the first evaluation reaching this mean (or none)"),
+    "confirm_stop": (_bool, "before stopping, evaluate on as many fresh episodes again; stop if both together "
+                            "still reach stop_score (true/false)"),
 }
 assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
 

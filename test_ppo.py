@@ -439,6 +439,14 @@ def test_training_stops_at_the_first_evaluation_reaching_stop_score(monkeypatch)
     assert [m["eval_score"] for m in policy.history] == [1.0, 5.0]
 
 
+def test_confirm_stop_stops_only_when_fresh_episodes_agree(monkeypatch):
+    # Iteration 1 clears 4 but its confirmation does not (pooled 3); iteration 2 clears it twice.
+    policy, evaluator = scripted_training(monkeypatch, [5.0, 1.0, 5.0, 6.0, 9.0], stop_score=4.0,
+                                          confirm_stop=True)
+    assert [m["eval_score"] for m in policy.history] == [3.0, 5.5]
+    assert len(evaluator.states) == 4
+
+
 def test_evaluation_leaves_the_training_streams_and_mode_alone():
     policy = ppo.make_policy(gym.make("CartPole-v0"))
     policy.train()
