@@ -34,6 +34,8 @@ def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.D
         print(f"{seed:>4} {run['train_s']:>8.1f} {run['steps_per_s']:>8.0f} "
               f"{fmt(run['steps_to_target'], '>12d')} {fmt(run['seconds_to_target'], '>8.1f')} "
               f"{run['score']:>8.2f} +- {run['score_std']:<6.2f}{'' if run['passed'] else ' FAIL'}", flush=True)
+        if csv_path:  # after every seed: an interrupted benchmark keeps the seeds it finished
+            write_csv(csv_path, [{k: v for k, v in r.items() if k != "history"} for r in runs])
     s = summarize(runs)
     print(f"median: train {s['train_s_median']:.1f} s, {s['steps_per_s_median']:.0f} steps/s, "
           f"target reached after {fmt(s['steps_to_target_median'], '.0f')} steps / "
@@ -41,7 +43,6 @@ def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.D
           f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}; {s['passed']}/{s['seeds']} seeds "
           f">= {ppo.TARGETS[env_id]:g}")
     if csv_path:
-        write_csv(csv_path, [{k: v for k, v in r.items() if k != "history"} for r in runs])
         print(f"rows written to {csv_path}")
     if storage:
         import tune  # Optuna only when recording
@@ -81,9 +82,9 @@ def main(argv=None):
                         help="env whose committed block is benchmarked")
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
                         help="hyperparameters yaml (default: hyperparameters.yaml beside bench_ppo.py)")
-    parser.add_argument("--seeds", default=VALIDATION_SEEDS,
-                        help=f"training seeds, e.g. 0-9 or 1,3,5 (default: the validation seeds {VALIDATION_SEEDS}, "
-                             "which no tuning used)")
+    parser.add_argument("--seeds", help="training seeds, e.g. 0-9 or 1,3,5 (default: the env's validation seeds, "
+                        "which no tuning used: " + ", ".join(f"{env} {seeds}" for env, seeds in VALIDATION_SEEDS.items())
+                        + ")")
     parser.add_argument("--csv", help="write the per-seed rows to this CSV file (default: print them only)")
     parser.add_argument("--throughput", action="store_true",
                         help="measure training steps/s against the env-only rate instead")
@@ -96,7 +97,7 @@ def main(argv=None):
     try:
         config = ppo.load_hyperparameters(args.env, args.config)
         config.pop("seed", None)
-        seeds = parse_seeds(args.seeds)
+        seeds = parse_seeds(args.seeds or VALIDATION_SEEDS[args.env])
     except ValueError as exc:
         fail(str(exc))
     if args.throughput:

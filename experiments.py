@@ -19,10 +19,12 @@ import train_npg
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# Training seeds. The blocks were chosen on TUNING_SEEDS (and tune.py and the sweeps use them);
-# VALIDATION_SEEDS were fixed before any run on them and are used only to measure a final block.
+# Training seeds. The blocks were chosen on TUNING_SEEDS and 100-114 (tune.py and the sweeps use
+# the former); VALIDATION_SEEDS were fixed before any run on them and measure a final block only.
+# LunarLander's first final block failed on seed 1000 of 1000-1019; its block then changed, so its
+# validation moved to a range fixed before the new block ran on it.
 TUNING_SEEDS = "0-9"
-VALIDATION_SEEDS = "1000-1019"
+VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "2000-2019", "Reacher-v4": "1000-1019"}
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
 # Columns of the training log that measure the machine, not the run: left out of fingerprints.
 TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")

@@ -5,8 +5,8 @@
 Reads only files that committed commands wrote (each figure and table names its command):
   learned_policy/NPG/rewards.csv, answers/npg_seeds.csv     python train_npg.py [--seeds 0-19]
   learned_policy/<env>/metrics.csv                          python ppo.py --env <env>
-  answers/bench/<env>__validation.csv                       python bench_ppo.py --env <env> --seeds 1000-1019 --csv ...
-  answers/bench/<env>.csv                                   python bench_ppo.py --env <env> --seeds 0-9 --csv ...
+  answers/bench/<env>__validation.csv                       python bench_ppo.py --env <env> --csv ...
+  answers/bench/candidates/<name>.csv                       python bench_ppo.py --env <env> --config <name>.yaml ...
   answers/bench/earlier_block/<env>.csv                     the same, at commit 96a7391 (the block the sweeps ran)
   answers/sweeps/<env>__<param>.csv                         python sweeps.py --env <env> --param <param> ...
   hyperparameters.yaml (blocks and tuning_record)           python tune.py ...
@@ -28,7 +28,7 @@ import yaml
 
 import ppo
 from common import HelpFormatter, atomic_path, plt, read_csv, save_figure
-from experiments import TUNING_SEEDS, VALIDATION_SEEDS, first_reaching, summarize
+from experiments import VALIDATION_SEEDS, first_reaching, summarize
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANSWERS = os.path.join(HERE, "answers")
@@ -36,14 +36,13 @@ ENVS = list(ppo.TARGETS)
 SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.0, 0.25, 0.5, 1.0]}
 ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
 NPG_TARGET = 190
-# The seed benchmarks of bench_ppo.py: the final block on the validation seeds (out of sample: no
-# tuning ever ran them) and on the tuning seeds (in sample), and the earlier block that the sweeps
-# of 2.7 ran, before evaluation during training and the CPU pins (commit 96a7391).
-BENCH = {
-    "validation": ("answers/bench/{env}__validation.csv", VALIDATION_SEEDS),
-    "tuning": ("answers/bench/{env}.csv", TUNING_SEEDS),
-    "earlier": ("answers/bench/earlier_block/{env}.csv", TUNING_SEEDS),
-}
+# The seed benchmarks of bench_ppo.py: the final block on its validation seeds (out of sample: no
+# tuning ever ran them), the candidate runs on tuning seeds whose block is the final one (in sample:
+# the block was chosen on them), and the earlier block that the sweeps of 2.7 ran, before
+# evaluation during training and the CPU pins (commit 96a7391).
+VALIDATION_CSV = "answers/bench/{env}__validation.csv"
+CANDIDATES = "answers/bench/candidates"
+EARLIER_CSV = "answers/bench/earlier_block/{env}.csv"
 EARLIER_COMMIT = "96a7391"
 TEXT_WIDTH_PT = 520  # about A4's width less fpdf2's 1 cm margins, in points
 
@@ -57,14 +56,56 @@ def load(path):
     return read_csv(full) if os.path.exists(full) else None
 
 
-def bench_command(env, kind):
-    path, seeds = BENCH[kind]
-    command = f"python bench_ppo.py --env {env} --seeds {seeds} --csv {path.format(env=env)}"
-    return command if kind != "earlier" else f"{command} (at commit {EARLIER_COMMIT})"
+def final_block_candidates(env):
+    """Names of the candidate runs (CANDIDATES/<name>.yaml and .csv) whose block is env's final
+    block, the seed aside."""
+    final = {k: v for k, v in ppo.load_hyperparameters(env).items() if k != "seed"}
+    names = []
+    for file in sorted(os.listdir(os.path.join(HERE, CANDIDATES))):
+        if file.endswith(".yaml"):
+            with open(os.path.join(HERE, CANDIDATES, file)) as f:
+                block = (yaml.safe_load(f) or {}).get(env)
+            if block is not None and {k: v for k, v in block.items() if k != "seed"} == final:
+                names.append(file[:-len(".yaml")])
+    return names
+
+
+def bench_runs(env, kind):
+    """(rows, command) of a seed benchmark: kind 'validation', 'tuning' or 'earlier' (see above);
+    rows is None where the log is missing."""
+    if kind == "validation":
+        path = VALIDATION_CSV.format(env=env)
+        return load(path), f"python bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS[env]} --csv {path}"
+    if kind == "earlier":
+        path = EARLIER_CSV.format(env=env)
+        return load(path), f"python bench_ppo.py --env {env} --seeds 0-9 --csv {path} (at commit {EARLIER_COMMIT})"
+    names = final_block_candidates(env)
+    rows = [row for name in names for row in load(f"{CANDIDATES}/{name}.csv") or []]
+    commands = [f"python bench_ppo.py --env {env} --config {CANDIDATES}/{name}.yaml --seeds "
+                f"{','.join(str(r['seed']) for r in load(f'{CANDIDATES}/{name}.csv') or [])} --csv "
+                f"{CANDIDATES}/{name}.csv" for name in names]
+    return rows or None, "; ".join(commands) or f"python bench_ppo.py --env {env} --config <final block> --seeds ..."
 
 
 def load_bench(env, kind):
-    return load(BENCH[kind][0].format(env=env))
+    return bench_runs(env, kind)[0]
+
+
+# LunarLander's first final block (stop_score 230 without confirm_stop, 300 epochs) on its
+# validation seeds: stopped after the first failure, before bench_ppo.py wrote rows as it went,
+# so its printed log is what remains.
+FIRST_BLOCK_LOG = "answers/bench/LunarLander-v2__validation_first_block.log"
+FIRST_BLOCK_SEEDS = "1000-1019"
+LOG_ROW = re.compile(r"^\s*(\d+)\s+([\d.]+)\s+\d+\s+\S+\s+\S+\s+(-?[\d.]+) \+- ([\d.]+)")
+
+
+def first_block_rows():
+    """(seed, train s, score, score std) of each seed the log of the first block finished."""
+    path = os.path.join(HERE, FIRST_BLOCK_LOG)
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [(int(m[1]), float(m[2]), float(m[3]), float(m[4])) for m in map(LOG_ROW.match, f) if m]
 
 
 class Report:
@@ -152,15 +193,15 @@ def section_ppo_env(report, env_id, blocks, record):
                "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False, default_flow_style=None).strip()
                + "\n```")
 
-    labels = {"validation": f"validation seeds {VALIDATION_SEEDS}, out of sample: no tuning, sweep or block "
-                            "choice ever ran them",
-              "tuning": f"tuning seeds {TUNING_SEEDS}, in sample: the block was chosen on them"}
+    labels = {"validation": f"validation seeds {VALIDATION_SEEDS[env_id]}, out of sample: no tuning, sweep or "
+                            "block choice ever ran them",
+              "tuning": "tuning seeds, in sample: the block was chosen on these runs"}
     for kind, label in labels.items():
-        bench = load_bench(env_id, kind)
+        bench, command = bench_runs(env_id, kind)
         if bench is None:
-            report.missing(f"the {env_id} benchmark on the {kind} seeds", bench_command(env_id, kind))
+            report.missing(f"the {env_id} benchmark on the {kind} seeds", command)
             continue
-        report.add(f"The final configuration on the {label} (`{bench_command(env_id, kind)}`, one training at a "
+        report.add(f"The final configuration on the {label} (`{command}`, one training at a "
                    "time on the 2-core machine). Score: mean +- std of the total reward over 100 fresh evaluation "
                    "episodes; training time and env steps include the evaluations during training:")
         report.table(["training seed", "score (100 episodes)", "training s", "env steps (training + evaluation)",
@@ -171,6 +212,15 @@ def section_ppo_env(report, env_id, blocks, record):
         s = summarize(bench)
         report.add(f"{s['passed']} of {s['seeds']} seeds reach {target:g}; mean score {s['score_mean']:.2f}, "
                    f"min {s['score_min']:.2f}; median training time {s['train_s_median']:.1f} s.")
+        if kind == "validation" and env_id == "LunarLander-v2" and first_block_rows():
+            rows = first_block_rows()
+            report.add(f"Before this block, a first final block (stop_score 230 without confirm_stop, 300 epochs) "
+                       f"ran on validation seeds {FIRST_BLOCK_SEEDS} and was stopped after {len(rows)} seeds, because "
+                       f"seed {rows[0][0]} failed: " + ", ".join(f"seed {seed} {score:.2f} +- {std:.2f} in {t:.1f} s"
+                                                              for seed, t, score, std in rows)
+                       + f" (`{FIRST_BLOCK_LOG}`). The block then gained confirm_stop and a 400-epoch budget, "
+                       f"chosen on tuning seeds, and its validation moved to seeds {VALIDATION_SEEDS[env_id]}, "
+                       "fixed before it ran on them.")
     bench = load_bench(env_id, "tuning")
 
     metrics = load(f"learned_policy/{env_id}/metrics.csv")
@@ -754,25 +804,25 @@ def tuning_spread(report, record):
 
 
 def results_table():
-    """The README's results table: the final blocks on the validation seeds, the tuning seeds apart."""
-    lines = [f"| env | target | validation seeds {VALIDATION_SEEDS} (out of sample): mean, min | at target | "
-             f"median training time | tuning seeds {TUNING_SEEDS} (in sample): mean, min | at target |",
-             "|---|---|---|---|---|---|---|"]
+    """The README's results table: the final blocks on their validation seeds, the tuning seeds apart."""
+    lines = ["| env | target | validation seeds (out of sample) | mean, min | at target | median training time | "
+             "tuning seeds (in sample): mean, min | at target |", "|---|---|---|---|---|---|---|---|"]
     for env in ENVS:
-        cells = []
+        cells = [VALIDATION_SEEDS[env]]
         for kind in ("validation", "tuning"):
             bench = load_bench(env, kind)
             if bench is None:
-                cells.append(["not measured yet", "", ""] if kind == "validation" else ["not measured yet", ""])
+                cells += ["not measured yet", "", ""] if kind == "validation" else ["not measured yet", ""]
                 continue
             s = summarize(bench)
-            cells.append([f"{s['score_mean']:.2f}, {s['score_min']:.2f}", f"{s['passed']}/{s['seeds']}"]
-                         + ([f"{s['train_s_median']:.0f} s"] if kind == "validation" else []))
-        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | " + " | ".join(cells[0] + cells[1]) + " |")
+            cells += [f"{s['score_mean']:.2f}, {s['score_min']:.2f}", f"{s['passed']}/{s['seeds']}"]
+            cells += [f"{s['train_s_median']:.0f} s"] if kind == "validation" else []
+        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | " + " | ".join(cells) + " |")
     lines.append("")
-    lines.append("Each score is the mean over 100 fresh evaluation episodes of one training seed; measured with "
-                 f"`python bench_ppo.py --env <env> --seeds {VALIDATION_SEEDS}` (and `--seeds {TUNING_SEEDS}`) on "
-                 "2 CPU cores, one training at a time; the table is written by `python make_report.py`.")
+    lines.append("Each score is the mean over 100 fresh evaluation episodes of one training seed, trained with "
+                 "the final block; measured with `python bench_ppo.py --env <env>` (validation seeds, its default) "
+                 "and on the candidate runs of answers/bench/candidates/ whose block is the final one (tuning "
+                 "seeds), on 2 CPU cores, one training at a time; the table is written by `python make_report.py`.")
     return "\n".join(lines)
 
 

@@ -2,7 +2,7 @@
 
     python reproduce.py                  # npg, ppo, report, in order (about 6 minutes on 2 cores)
     python reproduce.py --only ppo       # one part: npg, ppo, report, bench, sweeps
-    python reproduce.py --only bench     # the seed benchmarks of answers/bench/ (validation and tuning seeds)
+    python reproduce.py --only bench     # the validation-seed benchmarks of answers/bench/
     python reproduce.py --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
 
 The report is built from the committed benchmark and sweep logs, so the default run leaves those
@@ -17,7 +17,8 @@ import time
 
 PPO_ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
 # As in experiments.py, which this launcher does not import (it would load torch just for two strings).
-TUNING_SEEDS, VALIDATION_SEEDS = "0-9", "1000-1019"
+TUNING_SEEDS = "0-9"
+VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "2000-2019", "Reacher-v4": "1000-1019"}
 STEPS = {
     "npg": [
         "train_npg.py",
@@ -29,10 +30,8 @@ STEPS = {
         f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif",
     )],
     "report": ["make_report.py"],
-    "bench": [step for env in PPO_ENVS for step in (
-        f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS} --csv answers/bench/{env}__validation.csv",
-        f"bench_ppo.py --env {env} --seeds {TUNING_SEEDS} --csv answers/bench/{env}.csv",
-    )],
+    "bench": [f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS[env]} --csv answers/bench/{env}__validation.csv"
+              for env in PPO_ENVS],
     "sweeps": [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2"
                for env in PPO_ENVS for param, values in (("ent_coef", "0 0.001 0.01 0.05"),
                                                          ("vf_coef", "0 0.25 0.5 1.0"))]
