@@ -48,7 +48,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
                        callback=callback)
     train_s = time.perf_counter() - start
     envs = [gym.make(env_id) for _ in range(num_ep)]
-    totals, _, _ = ppo.run_episodes(policy, envs, ppo.evaluation_seeds(seed + EVAL_SEED_OFFSET, num_ep))
+    totals = ppo.run_episodes(policy, envs, ppo.evaluation_seeds(seed + EVAL_SEED_OFFSET, num_ep)).totals
     for env in envs:
         env.close()
     last = policy.history[-1]

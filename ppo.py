@@ -502,14 +502,15 @@ def run_episodes(model, envs, seeds):
 
     The episodes are exactly those of stepping each env alone (every env gets its own seed and
     its own action from the policy); batching only shares the policy's forward pass.
-    Returns (totals, lengths, timed_out): each episode's total reward, its length, and whether
-    it ended by the time limit rather than by termination; arrays of len(seeds).
+    Returns Episodes, arrays of len(seeds): each episode's total reward, its length, whether it
+    ended by the time limit rather than by termination, and its last reward (LunarLander's
+    tells a landing at rest, +100, from a crash, -100).
     """
     if len(envs) != len(seeds):
         raise ValueError(f"run_episodes: {len(envs)} envs for {len(seeds)} seeds")
     obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
     totals, lengths = np.zeros(len(envs)), np.zeros(len(envs), dtype=int)
-    timed_out = np.zeros(len(envs), dtype=bool)
+    timed_out, last_rewards = np.zeros(len(envs), dtype=bool), np.zeros(len(envs))
     running = np.arange(len(envs))
     while running.size:
         with torch.no_grad():
@@ -520,11 +521,24 @@ def run_episodes(model, envs, seeds):
             totals[i] += reward
             lengths[i] += 1
             if terminated or truncated:
-                timed_out[i] = truncated and not terminated
+                timed_out[i], last_rewards[i] = truncated and not terminated, reward
             else:
                 still_running.append(i)
         running = np.array(still_running, dtype=int)
-    return totals, lengths, timed_out
+    return Episodes(totals, lengths, timed_out, last_rewards)
+
+
+Episodes = collections.namedtuple("Episodes", "totals lengths timed_out last_rewards")
+
+
+def endings_summary(env_id, episodes):
+    """How the episodes ended, in words: by the time limit, and for LunarLander landed or crashed."""
+    parts = [f"{episodes.timed_out.sum()} ended by the time limit"]
+    if env_id == "LunarLander-v2":
+        ended = ~episodes.timed_out
+        parts += [f"{(ended & (episodes.last_rewards == 100)).sum()} came to rest (+100)",
+                  f"{(ended & (episodes.last_rewards == -100)).sum()} crashed or left the screen (-100)"]
+    return ", ".join(parts)
 
 
 class Evaluator:
@@ -546,10 +560,10 @@ class Evaluator:
         policy.eval()
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(int(seeds[0]))
-            totals, lengths, _ = run_episodes(policy, self.envs, seeds)
+            episodes = run_episodes(policy, self.envs, seeds)
         policy.train(mode)
-        self.steps += int(lengths.sum())
-        return totals
+        self.steps += int(episodes.lengths.sum())
+        return episodes.totals
 
     def close(self):
         for env in self.envs:
@@ -793,10 +807,11 @@ def run_evaluation(args):
     except ValueError as exc:
         raise ValueError(f"{exc}; to train one: {training_command(args)}") from None
     envs = [gym.make(args.env) for _ in range(args.episodes)]
-    totals, _, timed_out = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
+    episodes = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
+    totals = episodes.totals
     for env in envs:
         env.close()
-    print(evaluation_summary(args.env, totals) + f"; {timed_out.sum()} ended by the time limit")
+    print(evaluation_summary(args.env, totals) + "; " + endings_summary(args.env, episodes))
     if args.record:
         def act(obs):
             with torch.no_grad():

@@ -74,8 +74,8 @@ class Greedy:
 def test_run_episodes_equals_stepping_each_env_alone():
     import gymnasium as gym
     seeds = [3, 1, 4, 1, 5]
-    totals, lengths, timed_out = ppo.run_episodes(Greedy(), [gym.make("CartPole-v0") for _ in seeds], seeds)
-    for seed, total, length, cut in zip(seeds, totals, lengths, timed_out):
+    episodes = ppo.run_episodes(Greedy(), [gym.make("CartPole-v0") for _ in seeds], seeds)
+    for seed, total, length, cut in zip(seeds, episodes.totals, episodes.lengths, episodes.timed_out):
         env = gym.make("CartPole-v0")
         obs, _ = env.reset(seed=seed)
         reference, steps, done = 0.0, 0, False
