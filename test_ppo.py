@@ -616,6 +616,7 @@ def test_val_names_both_shapes_for_a_model_of_another_env(lunar_model):
 
 # --- tune.py -------------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_tune_two_workers_share_one_sqlite_study(tmp_path):
     config = tmp_path / "hyperparameters.yaml"
     config.write_text(open(ppo.DEFAULT_CONFIG).read())
@@ -644,10 +645,11 @@ def load_block(env_id, path=ppo.DEFAULT_CONFIG):
 
 def trained_score(env_id, path=ppo.DEFAULT_CONFIG):
     policy = ppo.train(env_id=env_id, save_dir=None, progress=False, **load_block(env_id, path))
-    np.random.seed(12345)
+    ppo.seed_everything(12345)  # val draws reset seeds from NumPy and actions from torch
     return ppo.val(policy, gym.make(env_id), num_ep=100)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("env_id", ["CartPole-v0", "LunarLander-v2", "Reacher-v4"])
 def test_acceptance(env_id):
     """The course's check: train with the committed block, 100 episodes of val, the target."""

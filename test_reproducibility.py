@@ -15,12 +15,14 @@ import experiments
 import ppo
 
 
+@pytest.mark.slow
 def test_pinned_trainings_are_identical_under_every_stand_in_cpu():
     results = {name: experiments.fingerprints_in_subprocess(settings)
                for name, settings in experiments.STAND_IN_CPUS.items()}
     assert len(set(results.values())) == 1, results
 
 
+@pytest.mark.slow
 def test_unpinned_trainings_differ_under_those_settings():
     avx2 = experiments.fingerprints_in_subprocess(experiments.STAND_IN_CPUS["AVX2 machine"], "off")
     generic = experiments.fingerprints_in_subprocess(experiments.STAND_IN_CPUS["generic code paths"], "off")
@@ -55,6 +57,7 @@ def test_this_process_runs_pinned():
     assert not __cpu_features__["AVX512F"] and not __cpu_features__["AVX512_SKX"]
 
 
+@pytest.mark.slow
 def test_eval_prints_the_same_line_twice():
     command = [sys.executable, "ppo.py", "--env", "CartPole-v0", "--eval", "--episodes", "20",
                "--eval_seed", "7"]

@@ -159,6 +159,7 @@ def test_usage_errors_are_one_line(tmp_path, capsys):
 
 # --- checking ---------------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_quick_check_of_head_passes(head_zip):
     code, output = run("--check", str(head_zip[0]), "--quick")
     assert code == 0, output
@@ -169,6 +170,7 @@ def test_quick_check_of_head_passes(head_zip):
     assert "  SKIP  " in row(output, "LunarLander-v2 training")
 
 
+@pytest.mark.slow
 def test_check_fails_a_zip_without_a_helper_module(head_zip, tmp_path):
     broken = copy_zip(head_zip[0], tmp_path / "broken.zip", drop="common.py")
     code, output = run("--check", str(broken), "--quick")
@@ -186,6 +188,7 @@ def test_contents_check_names_a_listed_file_the_zip_lacks():
     assert passed and figure.endswith("helpers common.py")
 
 
+@pytest.mark.slow
 def test_check_fails_a_yaml_block_with_a_bad_key(head_zip, tmp_path):
     def add_key(data):
         config = yaml.safe_load(data)
@@ -200,6 +203,7 @@ def test_check_fails_a_yaml_block_with_a_bad_key(head_zip, tmp_path):
     assert "Traceback" not in output
 
 
+@pytest.mark.slow
 def test_training_check_runs_the_graders_call_inside_the_unpacked_zip(head_zip, tmp_path):
     # One short iteration instead of the block's 80: the same call and timing, in seconds.
     def shorten(data):

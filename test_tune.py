@@ -30,6 +30,8 @@ import yaml
 import ppo
 import tune
 
+pytestmark = pytest.mark.slow  # a real server and tune.py trainings in subprocesses
+
 PROJECT = os.path.dirname(os.path.abspath(__file__))
 ENV_ID = "CartPole-v0"
 # One seed and a small step budget (a batch larger than it still makes one iteration): a trial
