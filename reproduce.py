@@ -7,43 +7,16 @@
 
 The report is built from the committed benchmark and sweep logs, so the default run leaves those
 two long parts out. A sweep skips the runs its CSV already holds: delete answers/sweeps/ first to
-run them all again. Each step is one of the project's own commands, printed before it runs, so any
-single artefact can be remade by hand with the line shown.
+run them all again. Each step is one of the project's own commands, declared with the files it
+writes in plan.py and printed before it runs, so any single artefact can be remade by hand with
+the line shown.
 """
 import argparse
 import subprocess
 import sys
 import time
 
-PPO_ENVS = ["CartPole-v0", "LunarLander-v2", "Reacher-v4"]
-# As in experiments.py, which this launcher does not import (it would load torch just for two strings).
-TUNING_SEEDS, VALIDATION_SEEDS = "0-9", "1000-1019"
-STEPS = {
-    "npg": [
-        "train_npg.py",
-        "train_npg.py --seeds 0-19",
-        "train_npg.py --eval --record answers/npg_cartpole.gif",
-    ],
-    "ppo": [step for env in PPO_ENVS for step in (
-        f"ppo.py --env {env}",
-        f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif",
-    )],
-    "report": ["make_report.py"],
-    "bench": [step for env in PPO_ENVS for step in (
-        f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS} --csv answers/bench/{env}__validation.csv",
-        f"bench_ppo.py --env {env} --seeds {TUNING_SEEDS} --csv answers/bench/{env}.csv",
-    )],
-    "sweeps": [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2"
-               for env in PPO_ENVS for param, values in (("ent_coef", "0 0.001 0.01 0.05"),
-                                                         ("vf_coef", "0 0.25 0.5 1.0"))]
-    + [f"sweeps.py --env {env} --param {param} --values {values} --seeds 0-2" for env, param, values in (
-        ("LunarLander-v2", "obs_norm", "false"),
-        ("Reacher-v4", "obs_norm", "false"),
-        ("Reacher-v4", "reward_scale", "false"),
-        ("Reacher-v4", "init_log_std", "0.0"),
-    )],
-}
-DEFAULT_PARTS = ["npg", "ppo", "report"]
+from plan import DEFAULT_PARTS, STEPS, commands
 
 
 def main(argv=None):
@@ -54,10 +27,10 @@ def main(argv=None):
                         help=f"run only this part (repeatable) (default: {', '.join(DEFAULT_PARTS)}, in order)")
     args = parser.parse_args(argv)
     parts = args.only or DEFAULT_PARTS
-    commands = [command for part in parts for command in STEPS[part]]
+    planned = commands(parts)
     start = time.perf_counter()
-    for number, command in enumerate(commands, 1):
-        print(f"[{number}/{len(commands)}] python {command}", flush=True)
+    for number, command in enumerate(planned, 1):
+        print(f"[{number}/{len(planned)}] python {command}", flush=True)
         result = subprocess.run([sys.executable] + command.split())
         if result.returncode != 0:
             print(f"reproduce: `python {command}` failed (exit {result.returncode}); stopped", file=sys.stderr)

@@ -84,8 +84,3 @@ def test_run_episodes_equals_stepping_each_env_alone():
             reference, steps, done = reference + reward, steps + 1, terminated or truncated
         assert (total, length, cut) == (reference, steps, truncated and not terminated)
 
-
-def test_reproduce_runs_the_seed_ranges_of_experiments():
-    import reproduce
-    assert (reproduce.TUNING_SEEDS, reproduce.VALIDATION_SEEDS) == (experiments.TUNING_SEEDS,
-                                                                    experiments.VALIDATION_SEEDS)

@@ -1,0 +1,82 @@
+"""The experiment plan: which command makes which committed artefact, on which seeds.
+
+Declared once, here. reproduce.py runs it, make_report.py names its commands beside what they
+made, the scripts take their targets and seeds from it, and test_plan.py checks the README's
+command lists against it. It imports nothing (no numpy, no torch), so that reproduce.py can read
+it without loading the trainers.
+"""
+# The handout's targets: a PPO policy passes at a mean over 100 evaluation episodes at or above its
+# env's; NPG's mean reward should go above NPG_TARGET. ppo.py and train_npg.py keep copies of their
+# own for the grader, who imports them alone; test_plan.py checks that the copies agree.
+TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
+PPO_ENVS = list(TARGETS)
+NPG_TARGET = 190
+
+# Training seeds. The blocks were chosen on TUNING_SEEDS (tune.py and the sweeps use their first
+# three, TRIAL_SEEDS); VALIDATION_SEEDS were fixed before any run on them and are used only to
+# measure a final block.
+TUNING_SEEDS = "0-9"
+VALIDATION_SEEDS = "1000-1019"
+TRIAL_SEEDS = "0-2"
+NPG_SEEDS = "0-19"
+
+# The seed benchmarks of a final block: kind -> (CSV, with {env}; training seeds).
+BENCH = {
+    "validation": ("answers/bench/{env}__validation.csv", VALIDATION_SEEDS),
+    "tuning": ("answers/bench/{env}.csv", TUNING_SEEDS),
+}
+# Section 2.7's sweeps, each as the values its command passes (yaml spelling): the one-factor
+# sweeps run on every env, the ablations switch off what only some envs' blocks use.
+ONE_FACTOR_SWEEPS = {"ent_coef": "0 0.001 0.01 0.05", "vf_coef": "0 0.25 0.5 1.0"}
+ABLATIONS = {
+    "LunarLander-v2": {"obs_norm": "false"},
+    "Reacher-v4": {"obs_norm": "false", "reward_scale": "false", "init_log_std": "0.0"},
+}
+SWEEPS = ([(env, param, values) for env in PPO_ENVS for param, values in ONE_FACTOR_SWEEPS.items()]
+          + [(env, param, values) for env, params in ABLATIONS.items() for param, values in params.items()])
+
+
+def bench_command(env, kind, bench=BENCH):
+    path, seeds = bench[kind]
+    return f"bench_ppo.py --env {env} --seeds {seeds} --csv {path.format(env=env)}"
+
+
+def sweep_paths(env, param):
+    """The sweep's rows (one per value and seed) and its learning curves."""
+    stem = f"answers/sweeps/{env}__{param}"
+    return [stem + ".csv", stem + "__curves.csv"]
+
+
+def sweep_command(env, param, values):
+    return f"sweeps.py --env {env} --param {param} --values {values} --seeds {TRIAL_SEEDS}"
+
+
+# The tuning record that sweeps (and tune.py) rewrite from the study they add their trials to.
+RECORD = ["tune.db", "hyperparameters.yaml"]
+
+# Each part of the plan, in order: its commands (run as `python <command>` in the project's folder),
+# each with the committed files it writes.
+STEPS = {
+    "npg": [
+        ("train_npg.py", ["learned_policy/NPG/expert_theta.npy", "learned_policy/NPG/rewards.csv",
+                          "answers/npg_curve.png"]),
+        (f"train_npg.py --seeds {NPG_SEEDS}", ["answers/npg_seeds.csv"]),
+        ("train_npg.py --eval --record answers/npg_cartpole.gif", ["answers/npg_cartpole.gif"]),
+    ],
+    "ppo": [step for env in PPO_ENVS for step in (
+        (f"ppo.py --env {env}", [f"learned_policy/{env}/{name}"
+                                 for name in ("model.pt", "metrics.csv", "learning_curve.png")]),
+        (f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif", [f"answers/ppo_{env}.gif"]),
+    )],
+    "report": [("make_report.py", ["answers/answers.md", "answers/answers.pdf", "README.md"])],
+    "bench": [(bench_command(env, kind), [BENCH[kind][0].format(env=env)])
+              for env in PPO_ENVS for kind in BENCH],
+    "sweeps": [(sweep_command(env, param, values), sweep_paths(env, param) + RECORD)
+               for env, param, values in SWEEPS],
+}
+DEFAULT_PARTS = ["npg", "ppo", "report"]  # the long parts, bench and sweeps, only when asked for
+
+
+def commands(parts):
+    return [command for part in parts for command, _ in STEPS[part]]
+

@@ -1,0 +1,65 @@
+"""The experiment plan (plan.py) against the copies that must agree with it: the handout modules'
+targets and the README's command lists."""
+import os
+import re
+import subprocess
+import sys
+
+import plan
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+README = open(os.path.join(HERE, "README.md")).read()
+
+
+def readme_commands(script):
+    """Each `python <script> ...` command in the README's code blocks, with `for env in ...; do`
+    loops expanded and trailing comments cut."""
+    commands = []
+    for block in re.findall(r"```bash\n(.*?)```", README, re.S):
+        loop = None
+        for line in block.splitlines():
+            line = line.split("#")[0].strip()
+            if line.startswith("for env in"):
+                loop = line[len("for env in"):].split(";")[0].split()
+            elif line == "done":
+                loop = None
+            elif line.startswith(f"python {script} "):
+                command = line[len("python "):]
+                commands += [command.replace("$env", env) for env in loop] if loop else [command]
+    return commands
+
+
+def test_the_handout_modules_targets_are_the_plans():
+    import ppo
+    import train_npg
+    assert ppo.TARGETS == plan.TARGETS
+    assert train_npg.TARGET == plan.NPG_TARGET
+
+
+def test_the_readme_names_only_parts_of_the_plan():
+    parts = re.findall(r"python reproduce\.py --only (\w+)", README)
+    assert parts and set(parts) <= set(plan.STEPS)
+
+
+def test_the_readmes_sweep_list_is_the_plans():
+    assert set(readme_commands("sweeps.py")) == set(plan.commands(["sweeps"]))
+
+
+def test_the_readmes_artefact_commands_are_in_the_plan():
+    planned = set(plan.commands(plan.STEPS))
+    # A command that writes a committed file (a GIF, the per-seed CSV) is a step of the plan.
+    for script in ("train_npg.py", "ppo.py"):
+        for command in readme_commands(script):
+            if "--record answers/" in command or "--seeds" in command:
+                assert command in planned, command
+    # The benchmarks shown run the seeds of one of the plan's benchmarks.
+    bench_seeds = {seeds for _, seeds in plan.BENCH.values()}
+    for command in readme_commands("bench_ppo.py"):
+        seeds = re.search(r"--seeds (\S+)", command)
+        assert seeds is None or seeds.group(1) in bench_seeds, command
+
+
+def test_plan_and_reproduce_load_no_numerical_library():
+    code = "import reproduce, sys; print(sorted({'numpy', 'torch', 'optuna'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], cwd=HERE, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
