@@ -107,6 +107,11 @@ def read_csv(path):
         return [{k: _cell(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def value_label(value):
+    """The CSV spelling of a hyperparameter value (read back as a float where it is one)."""
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value).lower()
+
+
 def save_figure(fig, path):
     """Save a matplotlib figure atomically and close it."""
     ext = os.path.splitext(path)[1].lstrip(".") or "png"

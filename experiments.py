@@ -6,6 +6,7 @@ policy with `ppo.val`-style episodes on a plain env, seeded apart from training.
 """
 import cpu_pin  # first: pins the CPU code paths before numpy and torch load
 import hashlib
+import inspect
 import os
 import subprocess
 import sys
@@ -14,18 +15,39 @@ import time
 import gymnasium as gym
 import numpy as np
 
+import plan
 import ppo
 import train_npg
+from common import read_csv, write_csv
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-# Training seeds. The blocks were chosen on TUNING_SEEDS (and tune.py and the sweeps use them);
-# VALIDATION_SEEDS were fixed before any run on them and are used only to measure a final block.
-TUNING_SEEDS = "0-9"
-VALIDATION_SEEDS = "1000-1019"
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
 # Columns of the training log that measure the machine, not the run: left out of fingerprints.
 TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")
+
+
+TRAIN_DEFAULTS = {name: parameter.default for name, parameter in inspect.signature(ppo.train).parameters.items()}
+
+
+def block_config(env_id, path=ppo.DEFAULT_CONFIG):
+    """env_id's block without its seed: the config that runs over several seeds start from."""
+    config = ppo.load_hyperparameters(env_id, path)
+    config.pop("seed", None)
+    return config
+
+
+def changes_from_block(config, block):
+    """{name: the config's value} where a config ran otherwise than an env's block would. A name
+    that only one of them sets counts at its ppo.train default, so a key the config left out is a
+    change when the block sets it otherwise. The seed is left out: runs over seeds name theirs."""
+    def value(settings, name):
+        setting = settings.get(name, TRAIN_DEFAULTS.get(name))
+        # A new list, also for a list: yaml gives lists and defaults are tuples, and a list shared
+        # with the trial's config would be written as a yaml alias.
+        return list(setting) if isinstance(setting, (list, tuple)) else setting
+
+    names = [name for name in dict.fromkeys([*config, *block]) if name != "seed"]
+    return {name: value(config, name) for name in names if value(config, name) != value(block, name)}
 
 
 def first_reaching(history, target):
@@ -51,7 +73,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
         env.close()
     last = policy.history[-1]
     steps = last["env_steps"]
-    target = ppo.TARGETS.get(env_id, float("inf"))
+    target = plan.TARGETS.get(env_id, float("inf"))
     steps_to_target, seconds_to_target = first_crossing(policy.history, target)
     return {
         "seed": seed,
@@ -70,6 +92,11 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
     }
 
 
+def run_row(run):
+    """A run of `run_seed` as one CSV row: every figure but the learning curve."""
+    return {key: value for key, value in run.items() if key != "history"}
+
+
 def summarize(runs):
     """Median and spread over seeds of the figures of `run_seed`."""
     scores = np.array([r["score"] for r in runs])
@@ -86,6 +113,38 @@ def summarize(runs):
         "steps_to_target_median": float(np.median(crossed)) if crossed else None,
         "seconds_to_target_median": float(np.median(crossed_s)) if crossed_s else None,
     }
+
+
+SWEEP_DIR = os.path.join(HERE, "answers", "sweeps")
+
+
+def sweep_files(env_id, param, folder=SWEEP_DIR):
+    """The paths of a sweep's rows and curves in folder, named as plan.py names them."""
+    return [os.path.join(folder, os.path.basename(path)) for path in plan.sweep_paths(env_id, param)]
+
+
+def read_sweep(env_id, param, folder=SWEEP_DIR):
+    """(rows, curves) of the runs a sweep holds, or (None, None) before its first run.
+
+    A run is in the sweep once both files hold it. `write_sweep` writes the curves first and the
+    rows last, so a crash between the two leaves a curve without its row: not a run, left out
+    here, and run again by a resumed sweep. A row whose curve is gone is left out alike.
+    """
+    rows_path, curves_path = sweep_files(env_id, param, folder)
+    rows = read_csv(rows_path) if os.path.exists(rows_path) else []
+    curves = read_csv(curves_path) if os.path.exists(curves_path) else []
+    runs = {(r["value"], r["seed"]) for r in rows} & {(c["value"], c["seed"]) for c in curves}
+    rows = [r for r in rows if (r["value"], r["seed"]) in runs]
+    if not rows:
+        return None, None
+    return rows, [c for c in curves if (c["value"], c["seed"]) in runs]
+
+
+def write_sweep(env_id, param, rows, curves, folder=SWEEP_DIR):
+    """Replace a sweep's two CSVs, each atomically, the rows last: their rename commits the runs."""
+    rows_path, curves_path = sweep_files(env_id, param, folder)
+    write_csv(curves_path, curves)
+    write_csv(rows_path, rows)
 
 
 def raw_env_rate(env_id, num_envs, steps=2000, seed=0):
