@@ -2,16 +2,10 @@
 
     python make_report.py
 
-Reads only files that committed commands wrote (each figure and table names its command):
-  learned_policy/NPG/rewards.csv, answers/npg_seeds.csv     python train_npg.py [--seeds 0-19]
-  learned_policy/<env>/metrics.csv                          python ppo.py --env <env>
-  answers/bench/<env>__validation.csv                       python bench_ppo.py --env <env> --seeds 1000-1019 --csv ...
-  answers/bench/<env>.csv                                   python bench_ppo.py --env <env> --seeds 0-9 --csv ...
-  answers/bench/earlier_block/<env>.csv                     the same, at commit 96a7391 (the block the sweeps ran)
-  answers/sweeps/<env>__<param>.csv                         python sweeps.py --env <env> --param <param> ...
-  hyperparameters.yaml (blocks and tuning_record)           python tune.py ...
-Rerunning it on the same logs rewrites the same files. Missing logs are named in the report
-with the command that makes them.
+Reads only files that the commands of the experiment plan (plan.py) wrote, and names the command
+beside each figure and table; --help lists the logs it reads with their commands. Rerunning it on
+the same logs rewrites the same files. Missing logs are named in the report with the command that
+makes them.
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
@@ -27,24 +21,23 @@ import numpy as np
 import yaml
 
 import ppo
-from common import HelpFormatter, atomic_path, plt, read_csv, save_figure
-from experiments import TUNING_SEEDS, VALIDATION_SEEDS, first_reaching, summarize
+import plan
+from common import HelpFormatter, atomic_path, plt, read_csv, save_figure, value_label
+from experiments import changes_from_block, first_reaching, read_sweep, summarize
+from plan import ABLATIONS, NPG_TARGET, TARGETS, TUNING_SEEDS, VALIDATION_SEEDS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANSWERS = os.path.join(HERE, "answers")
-ENVS = list(ppo.TARGETS)
-SWEEPS = {"ent_coef": [0.0, 0.001, 0.01, 0.05], "vf_coef": [0.0, 0.25, 0.5, 1.0]}
-ABLATIONS = {"LunarLander-v2": ["obs_norm"], "Reacher-v4": ["obs_norm", "reward_scale", "init_log_std"]}
-NPG_TARGET = 190
-# The seed benchmarks of bench_ppo.py: the final block on the validation seeds (out of sample: no
-# tuning ever ran them) and on the tuning seeds (in sample), and the earlier block that the sweeps
-# of 2.7 ran, before evaluation during training and the CPU pins (commit 96a7391).
-BENCH = {
-    "validation": ("answers/bench/{env}__validation.csv", VALIDATION_SEEDS),
-    "tuning": ("answers/bench/{env}.csv", TUNING_SEEDS),
-    "earlier": ("answers/bench/earlier_block/{env}.csv", TUNING_SEEDS),
-}
+ENVS = plan.PPO_ENVS
+SWEEPS = plan.ONE_FACTOR_SWEEPS
+# The seed benchmarks of bench_ppo.py: the plan's, the final block on the validation seeds (out of
+# sample: no tuning ever ran them) and on the tuning seeds (in sample), and the earlier block that
+# the sweeps of 2.7 ran, before evaluation during training and the CPU pins (commit 96a7391).
 EARLIER_COMMIT = "96a7391"
+BENCH = {**plan.BENCH, "earlier": ("answers/bench/earlier_block/{env}.csv", TUNING_SEEDS)}
+# The logs the report reads beside the CSVs of the plan's commands, with what wrote them.
+OTHER_LOGS = {"answers/bench/earlier_block/<env>.csv": f"the tuning seeds' benchmark at commit {EARLIER_COMMIT}",
+              "hyperparameters.yaml (blocks and tuning_record)": "python tune.py ..., sweeps.py, bench_ppo.py --record"}
 TEXT_WIDTH_PT = 520  # about A4's width less fpdf2's 1 cm margins, in points
 
 
@@ -58,8 +51,7 @@ def load(path):
 
 
 def bench_command(env, kind):
-    path, seeds = BENCH[kind]
-    command = f"python bench_ppo.py --env {env} --seeds {seeds} --csv {path.format(env=env)}"
+    command = "python " + plan.bench_command(env, kind, BENCH)
     return command if kind != "earlier" else f"{command} (at commit {EARLIER_COMMIT})"
 
 
@@ -138,15 +130,15 @@ def section_npg(report):
 # --- Section 2.6 -----------------------------------------------------------------------------
 
 def short_config(config, final):
-    """The values of a tried config that differ from the final block."""
-    diff = {k: v for k, v in config.items() if final.get(k) != v and k != "seed"}
+    """The values of a tried config that differ from the final block, defaults counted."""
+    diff = changes_from_block(config, final)
     text = ", ".join(f"{k}={round(v, 5) if isinstance(v, float) else v}" for k, v in diff.items())
     return text or "(the final block)"
 
 
 def section_ppo_env(report, env_id, blocks, record):
     final = blocks[env_id]
-    target = ppo.TARGETS[env_id]
+    target = TARGETS[env_id]
     report.add(f"### {env_id} (target {target:g})")
     report.add("Final configuration (`hyperparameters.yaml`, the block `train(env_id, **hyps[env_id])` uses):",
                "```yaml\n" + yaml.safe_dump({env_id: final}, sort_keys=False, default_flow_style=None).strip()
@@ -229,7 +221,7 @@ def sweep_values(rows):
 
 
 def sweep_rows(env_id, param):
-    return load(f"answers/sweeps/{env_id}__{param}.csv"), load(f"answers/sweeps/{env_id}__{param}__curves.csv")
+    return read_sweep(env_id, param)
 
 
 def sweep_scores(env_id, param):
@@ -240,7 +232,6 @@ def sweep_scores(env_id, param):
 
 def is_final_value(final, param, value):
     """Whether a sweep's value (as its CSV spells it) is the final block's own."""
-    from sweeps import value_label  # sweeps imports Optuna: only when needed
     return param in final and value == value_label(final[param])
 
 
@@ -250,9 +241,7 @@ def sweep_figure(report, param, values, envs, name, title):
     present = [env for env in envs if data[env][0] is not None]
     for env in envs:
         if data[env][0] is None:
-            report.missing(f"the {param} sweep on {env}",
-                           f"python sweeps.py --env {env} --param {param} --values "
-                           f"{' '.join(str(v).lower() for v in values)} --seeds 0-2")
+            report.missing(f"the {param} sweep on {env}", "python " + plan.sweep_command(env, param, values))
     if not present:
         return
     fig, axes = plt.subplots(2, len(present), figsize=(4.2 * len(present), 7), squeeze=False)
@@ -266,7 +255,7 @@ def sweep_figure(report, param, values, envs, name, title):
             ax.scatter([i] * len(scores), scores, color="C0", alpha=0.6)
             means.append(np.mean(scores))
         ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
-        ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--", label="target")
+        ax.axhline(TARGETS[env], color="gray", linestyle="--", label="target")
         ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
         ax.set(title=env, xlabel=param, ylabel="evaluation score (100 episodes)" if col == 0 else None)
         ax.grid(alpha=0.3)
@@ -280,15 +269,15 @@ def sweep_figure(report, param, values, envs, name, title):
             steps = [s for s, _ in next(iter(runs.values()))[:length]]
             mean = np.nanmean([[m for _, m in r[:length]] for r in runs.values()], axis=0)
             ax.plot(steps, mean, color=f"C{i}", label=f"{param}={value:g}" if isinstance(value, float) else value)
-        ax.axhline(ppo.TARGETS[env], color="gray", linestyle="--")
+        ax.axhline(TARGETS[env], color="gray", linestyle="--")
         ax.set(xlabel="env steps", ylabel="training return (mean of seeds)" if col == 0 else None)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     seeds = sorted({r["seed"] for env in present for r in data[env][0]})
-    commands = "; ".join(f"`python sweeps.py --env {env} --param {param} --values "
-                         f"{' '.join(fmt_value(v) for v in sweep_values(data[env][0]))} --seeds 0-2`" for env in present)
+    commands = "; ".join(f"`python {plan.sweep_command(env, param, ' '.join(map(fmt_value, sweep_values(data[env][0]))))}`"
+                         for env in present)
     report.figure(fig, name, f"{title} Training seeds {seeds}; each point is one training seed's 100-episode "
                   f"score, each curve the mean of the seeds' rolling training return. Made by {commands}.")
 
@@ -317,8 +306,7 @@ def ablation_rows(report):
         for param in params:
             rows, _ = sweep_rows(env, param)
             if rows is None or bench is None:
-                report.missing(f"the {param} ablation on {env}",
-                               f"python sweeps.py --env {env} --param {param} --values ... --seeds 0-2")
+                report.missing(f"the {param} ablation on {env}", "python " + plan.sweep_command(env, param, params[param]))
                 continue
             seeds |= {r["seed"] for r in rows}
             groups += [(f"{param}={value}", [r for r in rows if r["value"] == value]) for value in sweep_values(rows)]
@@ -348,7 +336,7 @@ def fmt_value(value):
 
 def sweep_sentence(env, by_value, param):
     """What a sweep showed on one env, in one sentence, read off the numbers."""
-    target = ppo.TARGETS[env]
+    target = TARGETS[env]
     ranked = sorted(by_value.items(), key=lambda kv: kv[1][0], reverse=True)
     (best, (best_mean, _, _)), (worst, (worst_mean, _, _)) = ranked[0], ranked[-1]
     ok = [v for v, (m, _, _) in by_value.items() if m >= target]
@@ -362,7 +350,7 @@ def given_sentence(rows, env):
     picked = [r for r in rows if r["source"] == "given" and r["scores"]]
     if not picked:
         return ""
-    target = ppo.TARGETS[env]
+    target = TARGETS[env]
     parts = [f"trial {r['trial']} {sum(x >= target for x in r['scores'])}/{len(r['scores'])} (worst seed "
              f"{min(r['scores']):.2f})" for r in picked]
     return (f"The hand-picked {env} configurations, in the order tried, reached the target on: "
@@ -410,13 +398,13 @@ def one_factor_summary():
     out = {}
     for env in ENVS:
         final = ppo.load_hyperparameters(env)
-        for param in list(SWEEPS) + ABLATIONS.get(env, []):
+        for param in [*SWEEPS, *ABLATIONS.get(env, {})]:
             for value, scores in sweep_scores(env, param).items():
                 if param == "vf_coef" and value == 0.0:
                     continue
                 setting = "final block" if is_final_value(final, param, value) else f"{param}={fmt_value(value)}"
                 if setting not in [s[0] for s in out.get(env, [])]:  # each sweep repeats the final block
-                    below = sum(x < ppo.TARGETS[env] for x in scores)
+                    below = sum(x < TARGETS[env] for x in scores)
                     out.setdefault(env, []).append((setting, float(np.mean(scores)), below, len(scores)))
     return out
 
@@ -425,7 +413,7 @@ def sensitivity_table(report, summary):
     """One row per env: how far one-factor changes moved the mean score, relative to the target."""
     rows, spans = [], {}
     for env, settings in summary.items():
-        target = ppo.TARGETS[env]
+        target = TARGETS[env]
         low, high = min(settings, key=lambda s: s[1]), max(settings, key=lambda s: s[1])
         spans[env] = (high[1] - low[1]) / abs(target)
         rows.append([env, len(settings), f"{sum(s[1] >= target for s in settings)}/{len(settings)}",
@@ -483,7 +471,7 @@ def policy_sentence(facts):
 
 def episodes_to_target(env):
     """(iteration, env steps, episodes) when the committed model's rolling training mean first met the target."""
-    first = first_reaching(load(f"learned_policy/{env}/metrics.csv") or [], ppo.TARGETS[env])
+    first = first_reaching(load(f"learned_policy/{env}/metrics.csv") or [], TARGETS[env])
     return None if first is None else (first["iteration"], first["env_steps"], first["episodes"])
 
 
@@ -508,7 +496,7 @@ def action_space_reading():
         bench = load_bench(env, "earlier")
         if bench:
             scores = [r["score"] for r in bench]
-            spreads.append(f"{env} {np.std(scores):.2f} ({100 * np.std(scores) / abs(ppo.TARGETS[env]):.1f}% of "
+            spreads.append(f"{env} {np.std(scores):.2f} ({100 * np.std(scores) / abs(TARGETS[env]):.1f}% of "
                            "abs(target))")
     return (
         "Reading: the algorithm needed no adaptation; the policy head did. The clipped loss, GAE, the value "
@@ -533,7 +521,7 @@ def value_reading(facts):
         scores = sweep_scores(env, "vf_coef").get(0.0)
         if scores:
             untrained.append(f"{env} {np.mean(scores):.2f} (worst seed {min(scores):.2f}, target "
-                             f"{ppo.TARGETS[env]:g})")
+                             f"{TARGETS[env]:g})")
     return (
         "Reading: vf_coef = 0 is the informative value, because it leaves the critic at its random "
         "initialisation, so GAE runs on untrained values and the advantages are little more than normalised "
@@ -731,7 +719,7 @@ def tuning_spread(report, record):
         scores = [r["score_mean"] for r in record.get(env, []) if r["score_mean"] is not None]
         if not scores:
             continue
-        target = ppo.TARGETS[env]
+        target = TARGETS[env]
         # Scores relative to the target put the three reward scales on one axis.
         ratio = [s / abs(target) for s in scores]
         ax.scatter(np.full(len(ratio), i) + np.random.default_rng(i).uniform(-0.15, 0.15, len(ratio)), ratio,
@@ -768,7 +756,7 @@ def results_table():
             s = summarize(bench)
             cells.append([f"{s['score_mean']:.2f}, {s['score_min']:.2f}", f"{s['passed']}/{s['seeds']}"]
                          + ([f"{s['train_s_median']:.0f} s"] if kind == "validation" else []))
-        lines.append(f"| {env} | {ppo.TARGETS[env]:g} | " + " | ".join(cells[0] + cells[1]) + " |")
+        lines.append(f"| {env} | {TARGETS[env]:g} | " + " | ".join(cells[0] + cells[1]) + " |")
     lines.append("")
     lines.append("Each score is the mean over 100 fresh evaluation episodes of one training seed; measured with "
                  f"`python bench_ppo.py --env <env> --seeds {VALIDATION_SEEDS}` (and `--seeds {TUNING_SEEDS}`) on "
@@ -977,6 +965,10 @@ def write_pdf(markdown_text, path, widths=None):
 
 def main(argv=None):
     summary, details = __doc__.split("\n\n", 1)
+    logs = [(", ".join(path for path in made if path.endswith(".csv")), "python " + command)
+            for steps in plan.STEPS.values() for command, made in steps
+            if any(path.endswith(".csv") for path in made)] + list(OTHER_LOGS.items())
+    details += "\nLogs read, each with what writes it:\n" + "\n".join(f"  {made}\n      {by}" for made, by in logs)
     parser = argparse.ArgumentParser(description=summary, epilog=details, formatter_class=HelpFormatter)
     parser.parse_args(argv)
     text, widths = build_markdown()
