@@ -7,8 +7,9 @@ Seeds run one after another (never two trainings at once: their timings would be
 Per seed it prints training wall time, env steps/s, the env steps and seconds until the
 training's rolling 100-episode mean first reached the handout's target, and the evaluation mean
 +- std over 100 fresh episodes; then the medians. --csv writes the rows for the report, and
---record adds the runs to tune.py's study as one trial (source "benchmark (bench_ppo.py)"), so the
-tuning record in hyperparameters.yaml lists them with the other configurations tried.
+--record adds the runs to the tuning study (record.py) as one trial (source "benchmark
+(bench_ppo.py)"), so the tuning record in hyperparameters.yaml lists them with the other
+configurations tried.
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
@@ -17,7 +18,8 @@ import sys
 
 import ppo
 from common import HelpFormatter, fail, parse_seeds, positive_int, write_csv
-from experiments import VALIDATION_SEEDS, raw_env_rate, run_seed, summarize
+from experiments import block_config, raw_env_rate, run_row, run_seed, summarize
+from plan import TARGETS, VALIDATION_SEEDS
 
 
 def fmt(value, spec):
@@ -25,7 +27,7 @@ def fmt(value, spec):
 
 
 def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.DEFAULT_CONFIG):
-    print(f"{env_id}: {len(seeds)} seeds, target {ppo.TARGETS[env_id]:g}, config {config}")
+    print(f"{env_id}: {len(seeds)} seeds, target {TARGETS[env_id]:g}, config {config}")
     print(f"{'seed':>4} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
     runs = []
     for seed in seeds:
@@ -39,16 +41,15 @@ def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.D
           f"target reached after {fmt(s['steps_to_target_median'], '.0f')} steps / "
           f"{fmt(s['seconds_to_target_median'], '.1f')} s; score median {s['score_median']:.2f}, "
           f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}; {s['passed']}/{s['seeds']} seeds "
-          f">= {ppo.TARGETS[env_id]:g}")
+          f">= {TARGETS[env_id]:g}")
     if csv_path:
-        write_csv(csv_path, [{k: v for k, v in r.items() if k != "history"} for r in runs])
+        write_csv(csv_path, [run_row(r) for r in runs])
         print(f"rows written to {csv_path}")
     if storage:
-        import tune  # Optuna only when recording
-        storage = tune.DEFAULT_STORAGE if storage is True else storage
-        tune.record_runs(env_id, storage, config, [{k: v for k, v in r.items() if k != "history"} for r in runs],
-                         "benchmark (bench_ppo.py)")
-        print(f"recorded as one trial; tuning record now holds {tune.write_record(storage, config_path)} trials")
+        import record  # Optuna only when recording
+        storage = record.DEFAULT_STORAGE if storage is True else storage
+        record.add_runs(env_id, storage, config, [run_row(r) for r in runs], "benchmark (bench_ppo.py)")
+        print(f"recorded as one trial; tuning record now holds {record.write_record(storage, config_path)} trials")
 
 
 def bench_throughput(env_id, config, iterations, repeats):
@@ -77,7 +78,7 @@ def bench_throughput(env_id, config, iterations, repeats):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter)
-    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(ppo.TARGETS),
+    parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(TARGETS),
                         help="env whose committed block is benchmarked")
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
                         help="hyperparameters yaml (default: hyperparameters.yaml beside bench_ppo.py)")
@@ -94,8 +95,7 @@ def main(argv=None):
                              "else in tune.db (default: not recorded)")
     args = parser.parse_args(argv)
     try:
-        config = ppo.load_hyperparameters(args.env, args.config)
-        config.pop("seed", None)
+        config = block_config(args.env, args.config)
         seeds = parse_seeds(args.seeds)
     except ValueError as exc:
         fail(str(exc))

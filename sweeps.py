@@ -17,7 +17,7 @@ import sys
 import yaml
 
 import ppo
-import tune
+import record
 from common import HelpFormatter, fail, parse_seeds, read_csv, write_csv
 from experiments import run_seed
 
@@ -54,7 +54,7 @@ def run_sweep(env_id, param, values, seeds, storage, folder=SWEEP_DIR, config_pa
             print(f"{env_id} {param}={value} seed {seed}: score {run['score']:.2f}, "
                   f"{run['train_s']:.1f} s", flush=True)
         if not done.issuperset(seeds):  # new runs: record the value with all of its seeds
-            tune.record_runs(env_id, storage, config, [r for r in rows if r["value"] == label], f"sweep {param}")
+            record.add_runs(env_id, storage, config, [r for r in rows if r["value"] == label], f"sweep {param}")
     return rows
 
 
@@ -71,7 +71,7 @@ def main(argv=None):
                         help="the hyperparameter to vary")
     parser.add_argument("--values", nargs="+", required=True, help="values to try (yaml syntax: 0.01, true)")
     parser.add_argument("--seeds", default="0-2", help="training seeds, e.g. 0-2")
-    parser.add_argument("--storage", default=tune.DEFAULT_STORAGE,
+    parser.add_argument("--storage", default=record.DEFAULT_STORAGE,
                         help="Optuna storage of the tuning record (default: sqlite:///tune.db beside tune.py)")
     parser.add_argument("--out", default=SWEEP_DIR, help="folder of the sweep CSVs (default: answers/sweeps/)")
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
@@ -81,7 +81,7 @@ def main(argv=None):
     try:
         values = [yaml.safe_load(v) for v in args.values]
         run_sweep(args.env, args.param, values, parse_seeds(args.seeds), args.storage, args.out, args.config)
-        counts = tune.write_record(args.storage, args.config)
+        counts = record.write_record(args.storage, args.config)
     except ValueError as exc:
         fail(str(exc))
     rows_path, _ = sweep_paths(args.env, args.param, args.out)

@@ -28,7 +28,6 @@ import sqlalchemy
 import yaml
 
 import ppo
-import tune
 
 PROJECT = os.path.dirname(os.path.abspath(__file__))
 ENV_ID = "CartPole-v0"
@@ -202,7 +201,7 @@ def load_trials(url):
 
 
 def text_above_record(path):
-    return path.read_text().split(tune.RECORD_MARKER)[0]
+    return path.read_text().split("\n" + ppo.RESULTS_KEY + ":")[0]
 
 
 def test_two_machines_share_one_postgresql_study(machines):

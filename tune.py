@@ -10,8 +10,9 @@ file tune.db here; nothing to install or start). Workers on one machine or many 
 by pointing --storage at one URL: sqlite:///tune.db locally, or
 postgresql+psycopg2://user:pass@host:port/db (python study_server.py starts such a server) or
 mysql+pymysql://user:pass@host/db for a cluster. When a worker finishes, the record of every
-trial (config, score over seeds, training time, worker) is rewritten under the `tuning_record`
-key of hyperparameters.yaml; the env blocks above it are untouched.
+trial (config, what it changed from the block, score over seeds, training time, worker) is
+rewritten under the `tuning_record` key of hyperparameters.yaml by record.py; the env blocks
+above it are untouched.
 
 A running trial sends a heartbeat every --heartbeat seconds. When a worker dies (its machine
 is switched off, the process is killed), its trial stops beating; the next worker to start a
@@ -24,36 +25,24 @@ falls below the median of earlier trials at the same fraction of the step budget
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
-import contextlib
-import fcntl
 import math
 import multiprocessing
 import os
-import random
 import socket
 import sys
-import time
-import warnings
 
 import optuna
-import sqlalchemy.exc
 import yaml
 
 import ppo
-from common import HelpFormatter, atomic_path, fail, parse_seeds, positive_int
-from experiments import run_seed, summarize
+from common import HelpFormatter, fail, parse_seeds, positive_int
+from experiments import block_config, run_seed, summarize
+from plan import TARGETS, TRIAL_SEEDS
+from record import DEFAULT_STORAGE, add_runs, open_study, trial_attributes, write_record
 
-DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
 # Env steps one training run of a trial may use (the number of iterations follows from it).
 DEFAULT_BUDGET = {"CartPole-v0": 60_000, "LunarLander-v2": 1_500_000, "Reacher-v4": 2_000_000}
-# Heartbeats and their retry have been "experimental" since Optuna 2.8; the warning would only add
-# noise to every worker's output.
-warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning,
-                        message="(RetryFailedTrialCallback|fail_stale_trials) is experimental")
 DEFAULT_HEARTBEAT = 60  # seconds between a running trial's heartbeats
-MAX_RETRIES = 2  # a configuration that takes its worker down every time is given up after this
-SCHEMA_ATTEMPTS = 5  # tries at opening a storage while other workers create its tables
-RECORD_MARKER = "# --- Tuning record: written by tune.py (python tune.py --write_record); do not edit. ---"
 
 
 def sample_config(trial, env_id, budget):
@@ -85,13 +74,6 @@ def sample_config(trial, env_id, budget):
     return config
 
 
-def trial_attributes(config, runs, source):
-    """What the record keeps of a trial: its config, per-seed scores and training time."""
-    summary = summarize(runs)
-    return {"config": config, "source": source, "scores": [round(r["score"], 2) for r in runs],
-            **{key: summary[key] for key in ("train_s_median", "score_min", "passed", "steps_to_target_median")}}
-
-
 def run_seeds(env_id, config, seeds, callback=None, label=""):
     """run_seed over seeds; `callback` (pruning) watches the first seed's learning curve."""
     runs = []
@@ -119,40 +101,6 @@ def evaluate_trial(trial, env_id, config, seeds):
     return summarize(runs)["score_mean"]
 
 
-def record_runs(env_id, storage, config, runs, source):
-    """Add finished runs of a config chosen by hand (not by the sampler) to the study."""
-    study = open_study(env_id, storage)
-    study.add_trial(optuna.trial.create_trial(
-        value=summarize(runs)["score_mean"], user_attrs=trial_attributes(config, runs, source)))
-
-
-def rdb_storage(url, heartbeat=None, grace_period=None):
-    """The storage at url; with heartbeat (seconds), a trial whose worker stopped beating for
-    grace_period seconds (default 2 x heartbeat) is failed and its configuration queued again.
-
-    Workers that meet a fresh database create Optuna's tables at the same moment: on PostgreSQL
-    all but one fail on a duplicate table or type, and then find the tables made on a new try.
-    """
-    engine_kwargs = {"connect_args": {"timeout": 60}} if url.startswith("sqlite") else {}
-    for attempt in range(SCHEMA_ATTEMPTS):
-        try:
-            return optuna.storages.RDBStorage(
-                url, engine_kwargs=engine_kwargs, heartbeat_interval=heartbeat, grace_period=grace_period,
-                failed_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=MAX_RETRIES))
-        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError):
-            if attempt == SCHEMA_ATTEMPTS - 1:
-                raise
-            time.sleep(random.uniform(0.1, 1.0))  # apart, so the losers do not collide again
-
-
-def open_study(env_id, storage, heartbeat=None, grace_period=None):
-    return optuna.create_study(
-        study_name=f"ppo-{env_id}", storage=rdb_storage(storage, heartbeat, grace_period), load_if_exists=True,
-        direction="maximize",
-        sampler=optuna.samplers.TPESampler(n_startup_trials=8),
-        pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=30))
-
-
 def search_worker(env_id, storage, num_trials, seeds, budget, heartbeat, grace_period):
     """One worker process: run num_trials trials of the shared study."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -170,11 +118,9 @@ def search_worker(env_id, storage, num_trials, seeds, budget, heartbeat, grace_p
 
 def try_config(env_id, storage, overrides, seeds, config_path=ppo.DEFAULT_CONFIG):
     """Score the committed block with `overrides` applied (every seed, never pruned); record it."""
-    config = ppo.load_hyperparameters(env_id, config_path)
-    config.pop("seed", None)
-    config.update(overrides)
+    config = {**block_config(env_id, config_path), **overrides}
     runs = run_seeds(env_id, config, seeds)
-    record_runs(env_id, storage, config, runs, "given")
+    add_runs(env_id, storage, config, runs, "given")
     return config, summarize(runs), [round(r["score"], 2) for r in runs]
 
 
@@ -188,68 +134,15 @@ def parse_overrides(pairs):
     return overrides
 
 
-RECORDED_STATES = {optuna.trial.TrialState.COMPLETE: "complete", optuna.trial.TrialState.PRUNED: "pruned",
-                   optuna.trial.TrialState.FAIL: "failed"}
-
-
-def record_rows(study):
-    rows = []
-    for trial in study.trials:
-        if trial.state not in RECORDED_STATES:
-            continue
-        attrs = trial.user_attrs
-        pruned = trial.state == optuna.trial.TrialState.PRUNED
-        rows.append({
-            "trial": trial.number,
-            "source": attrs.get("source", "search"),
-            "state": RECORDED_STATES[trial.state],
-            # A pruned trial has no evaluation score; keep where its learning curve stood.
-            "score_mean": None if pruned or trial.value is None else round(trial.value, 2),
-            "pruned_at": ({"percent_of_budget": max(trial.intermediate_values),
-                           "mean_return": round(trial.intermediate_values[max(trial.intermediate_values)], 2)}
-                          if pruned and trial.intermediate_values else None),
-            "scores": attrs.get("scores"),
-            "seeds_passed": attrs.get("passed"),
-            "train_s_median": None if "train_s_median" not in attrs else round(attrs["train_s_median"], 1),
-            "config": attrs.get("config"),
-            "worker": attrs.get("worker"),
-            "retry_of": trial.system_attrs.get("failed_trial"),  # set by RetryFailedTrialCallback
-        })
-    return rows
-
-
-@contextlib.contextmanager
-def locked(path):
-    with open(path + ".lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        yield
-
-
-def write_record(storage, config_path=ppo.DEFAULT_CONFIG):
-    """Rewrite the tuning_record part of hyperparameters.yaml from every study in storage."""
-    with locked(config_path):
-        with open(config_path) as f:
-            head = f.read().split(RECORD_MARKER)[0].rstrip() + "\n\n"
-        record = {}
-        for summary in optuna.study.get_all_study_summaries(storage):
-            if summary.study_name.startswith("ppo-"):
-                study = optuna.load_study(study_name=summary.study_name, storage=storage)
-                record[summary.study_name[len("ppo-"):]] = record_rows(study)
-        body = yaml.safe_dump({ppo.RESULTS_KEY: record}, sort_keys=False, default_flow_style=None, width=110)
-        with atomic_path(config_path) as tmp, open(tmp, "w") as f:
-            f.write(head + RECORD_MARKER + "\n" + body)
-    return {env: len(rows) for env, rows in record.items()}
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter,
                                      epilog=__doc__.split("\n\n", 1)[1])
-    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(ppo.TARGETS),
+    parser.add_argument("--env_id", default="CartPole-v0", choices=sorted(TARGETS),
                         help="env to tune; its trials go to the study ppo-<env_id> and its block of the "
                              "config is the base that --try changes")
     parser.add_argument("--num_trials", type=positive_int, default=20, help="trials to run (over all workers)")
     parser.add_argument("--jobs", type=positive_int, default=1, help="worker processes sharing the study")
-    parser.add_argument("--seeds", default="0-2", help="training seeds per trial, e.g. 0-2")
+    parser.add_argument("--seeds", default=TRIAL_SEEDS, help=f"training seeds per trial, e.g. {TRIAL_SEEDS}")
     parser.add_argument("--budget", type=positive_int, help="env steps per training run "
                         f"(default: per env, {DEFAULT_BUDGET})")
     parser.add_argument("--storage", default=DEFAULT_STORAGE,
