@@ -70,6 +70,8 @@ tuning_record:
     score_mean: 198.42
     pruned_at: null
     scores: [200.0, 192.46, 199.78, 199.07, 199.31, 199.96, 197.07, 198.58, 200.0, 197.98]
+    changed: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, num_steps: 128, minibatch_size: 256, obs_norm: false,
+      eval_every: 0, stop_score: null}
     seeds_passed: 9
     train_s_median: 7.0
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
@@ -82,6 +84,8 @@ tuning_record:
     score_mean: 189.08
     pruned_at: null
     scores: [192.75, 175.73, 200.0, 200.0, 200.0, 194.35, 150.14, 185.74, 200.0, 192.13]
+    changed: {epochs: 80, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, num_steps: 128, minibatch_size: 256, obs_norm: false,
+      eval_every: 0, stop_score: null}
     seeds_passed: 4
     train_s_median: 11.0
     config: {epochs: 80, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 128, minibatch_size: 256,
@@ -94,6 +98,7 @@ tuning_record:
     score_mean: 196.91
     pruned_at: null
     scores: [199.52, 198.29, 199.47, 194.03, 198.5, 198.9, 197.63, 183.11, 199.61, 200.0]
+    changed: {epochs: 60, gamma: 0.99, gae_lambda: 0.95, obs_norm: false, eval_every: 0, stop_score: null}
     seeds_passed: 8
     train_s_median: 4.1
     config: {epochs: 60, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 64, minibatch_size: 512,
@@ -106,6 +111,8 @@ tuning_record:
     score_mean: 195.17
     pruned_at: null
     scores: [198.41, 197.18, 198.18, 200.0, 197.82, 199.84, 169.6, 198.73, 194.0, 197.97]
+    changed: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.002, num_steps: 128, obs_norm: false,
+      eval_every: 0, stop_score: null}
     seeds_passed: 8
     train_s_median: 6.6
     config: {epochs: 60, num_envs: 8, gamma: 0.99, gae_lambda: 0.95, lr: 0.002, num_steps: 128, minibatch_size: 512,
@@ -118,6 +125,9 @@ tuning_record:
     score_mean: 40.08
     pruned_at: null
     scores: [37.84, 44.79, 37.6]
+    changed: {num_envs: 8, num_steps: 128, minibatch_size: 1024, update_epochs: 3, lr: 0.0001190688914045199, gamma: 0.99,
+      gae_lambda: 0.99, ent_coef: 0.01, vf_coef: 1.0, anneal_lr: false, obs_norm: false, reward_scale: true, epochs: 58,
+      eval_every: 0, stop_score: null}
     seeds_passed: 0
     train_s_median: 5.3
     config:
@@ -145,6 +155,23 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 106.39}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 1024
+      minibatch_size: 1024
+      update_epochs: 9
+      lr: 0.004486255064018727
+      gamma: 0.999
+      gae_lambda: 0.99
+      clip_ratio: 0.3
+      ent_coef: 0.02
+      vf_coef: 0.25
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      obs_norm: false
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -172,6 +199,22 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 66.29}
     scores: null
+    changed:
+      num_envs: 8
+      num_steps: 512
+      minibatch_size: 1024
+      update_epochs: 5
+      lr: 0.00420655804607575
+      gae_lambda: 0.95
+      ent_coef: 0.005
+      vf_coef: 1.0
+      max_grad_norm: 1.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      obs_norm: false
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -199,6 +242,9 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 40.42}
     scores: null
+    changed: {num_envs: 8, num_steps: 256, minibatch_size: 1024, update_epochs: 13, lr: 0.0002312403265977576, gamma: 0.99,
+      gae_lambda: 0.99, clip_ratio: 0.1, ent_coef: 0.02, vf_coef: 1.0, max_grad_norm: 1.0, obs_norm: false, epochs: 29,
+      eval_every: 0, stop_score: null}
     seeds_passed: null
     train_s_median: null
     config:
@@ -226,6 +272,18 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 84.69}
     scores: null
+    changed:
+      num_envs: 32
+      update_epochs: 15
+      lr: 0.0012157212922072767
+      gamma: 0.98
+      clip_ratio: 0.3
+      max_grad_norm: 5.0
+      hidden_sizes: [128, 128]
+      reward_scale: true
+      epochs: 29
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -253,6 +311,22 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 33, mean_return: 20.41}
     scores: null
+    changed:
+      num_steps: 1024
+      minibatch_size: 128
+      update_epochs: 9
+      lr: 0.0006759038723954967
+      gamma: 0.999
+      gae_lambda: 0.9
+      clip_ratio: 0.1
+      ent_coef: 0.001
+      vf_coef: 0.25
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      reward_scale: true
+      epochs: 3
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -280,6 +354,18 @@ tuning_record:
     score_mean: 200.0
     pruned_at: null
     scores: [200.0, 200.0, 200.0]
+    changed:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 12
+      lr: 0.0008463342125500259
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 117
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 25.4
     config:
@@ -307,6 +393,18 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 32, mean_return: 169.04}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 12
+      lr: 0.000837076954856182
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 117
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -334,6 +432,18 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 32, mean_return: 168.62}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 128
+      minibatch_size: 256
+      update_epochs: 11
+      lr: 0.00039281889478159703
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 117
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -361,6 +471,20 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 82.38}
     scores: null
+    changed:
+      num_steps: 256
+      minibatch_size: 4096
+      update_epochs: 7
+      lr: 0.0016709181202681788
+      gamma: 0.98
+      gae_lambda: 0.9
+      ent_coef: 0.001
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -388,6 +512,8 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 64.69}
     scores: null
+    changed: {num_envs: 32, minibatch_size: 2048, update_epochs: 15, lr: 0.0023264048365881466, gae_lambda: 0.95,
+      clip_ratio: 0.1, ent_coef: 0.005, reward_scale: true, epochs: 29, eval_every: 0, stop_score: null}
     seeds_passed: null
     train_s_median: null
     config:
@@ -415,6 +541,20 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 140.69}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 512
+      minibatch_size: 256
+      lr: 0.0004079221482292233
+      clip_ratio: 0.3
+      ent_coef: 0.01
+      vf_coef: 0.25
+      max_grad_norm: 1.0
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      epochs: 29
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -442,6 +582,18 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 30, mean_return: 130.56}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 128
+      update_epochs: 7
+      lr: 0.00011385982960686748
+      gamma: 0.98
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 117
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -469,6 +621,20 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 63.58}
     scores: null
+    changed:
+      num_envs: 32
+      num_steps: 128
+      update_epochs: 13
+      lr: 0.00026889890817843653
+      gamma: 0.99
+      gae_lambda: 0.9
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      obs_norm: false
+      reward_scale: true
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -496,6 +662,21 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 42, mean_return: 32.21}
     scores: null
+    changed:
+      num_steps: 512
+      minibatch_size: 4096
+      update_epochs: 8
+      lr: 0.002758355266295676
+      gamma: 0.999
+      gae_lambda: 0.95
+      clip_ratio: 0.1
+      ent_coef: 0.001
+      vf_coef: 0.25
+      hidden_sizes: [128, 128]
+      anneal_lr: false
+      epochs: 7
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -523,6 +704,8 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 47, mean_return: 194.16}
     scores: null
+    changed: {num_envs: 4, minibatch_size: 128, update_epochs: 5, lr: 0.0007636300710922098, clip_ratio: 0.3, ent_coef: 0.01,
+      vf_coef: 1.0, max_grad_norm: 1.0, anneal_lr: false, epochs: 234, eval_every: 0, stop_score: null}
     seeds_passed: null
     train_s_median: null
     config:
@@ -550,6 +733,20 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 111.47}
     scores: null
+    changed:
+      num_envs: 4
+      num_steps: 1024
+      minibatch_size: 256
+      update_epochs: 13
+      lr: 0.0013880831613016407
+      ent_coef: 0.02
+      max_grad_norm: 5.0
+      hidden_sizes: [256, 256]
+      obs_norm: false
+      reward_scale: true
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -577,6 +774,9 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 95.51}
     scores: null
+    changed: {num_envs: 8, num_steps: 256, minibatch_size: 256, update_epochs: 11, lr: 0.0005270894156648157, gamma: 0.999,
+      gae_lambda: 0.99, clip_ratio: 0.1, ent_coef: 0.005, max_grad_norm: 5.0, anneal_lr: false, epochs: 29, eval_every: 0,
+      stop_score: null}
     seeds_passed: null
     train_s_median: null
     config:
@@ -604,6 +804,22 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 31, mean_return: 123.1}
     scores: null
+    changed:
+      num_steps: 128
+      minibatch_size: 128
+      update_epochs: 14
+      lr: 0.00021590211927190536
+      gamma: 0.99
+      gae_lambda: 0.95
+      clip_ratio: 0.3
+      vf_coef: 0.25
+      max_grad_norm: 1.0
+      hidden_sizes: [128, 128]
+      obs_norm: false
+      reward_scale: true
+      epochs: 29
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -631,6 +847,20 @@ tuning_record:
     score_mean: null
     pruned_at: {percent_of_budget: 35, mean_return: 40.17}
     scores: null
+    changed:
+      num_envs: 32
+      num_steps: 128
+      minibatch_size: 4096
+      update_epochs: 3
+      lr: 0.0010041436297148327
+      gamma: 0.98
+      gae_lambda: 0.9
+      vf_coef: 1.0
+      hidden_sizes: [256, 256]
+      anneal_lr: false
+      epochs: 14
+      eval_every: 0
+      stop_score: null
     seeds_passed: null
     train_s_median: null
     config:
@@ -658,6 +888,7 @@ tuning_record:
     score_mean: 197.87
     pruned_at: null
     scores: [195.19, 200.0, 200.0, 200.0, 199.64, 183.99, 200.0, 200.0, 199.93, 199.91]
+    changed: {epochs: 80, eval_every: 0, stop_score: null}
     seeds_passed: 9
     train_s_median: 6.3
     config: {epochs: 80, num_envs: 16, gamma: 0.995, gae_lambda: 0.98, lr: 0.001, num_steps: 64, minibatch_size: 512,
@@ -670,6 +901,11 @@ tuning_record:
     score_mean: 199.14
     pruned_at: null
     scores: [197.66, 199.91, 196.24, 197.62, 200.0, 200.0, 200.0, 200.0, 200.0, 200.0]
+    changed:
+      epochs: 80
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 10
     train_s_median: 8.8
     config:
@@ -695,6 +931,11 @@ tuning_record:
     score_mean: 197.94
     pruned_at: null
     scores: [197.66, 199.91, 196.24]
+    changed:
+      epochs: 80
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 7.8
     config:
@@ -720,6 +961,12 @@ tuning_record:
     score_mean: 199.57
     pruned_at: null
     scores: [200.0, 200.0, 198.71]
+    changed:
+      epochs: 80
+      ent_coef: 0.001
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 7.6
     config:
@@ -745,6 +992,12 @@ tuning_record:
     score_mean: 198.28
     pruned_at: null
     scores: [200.0, 200.0, 194.85]
+    changed:
+      epochs: 80
+      ent_coef: 0.01
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 2
     train_s_median: 7.2
     config:
@@ -770,6 +1023,12 @@ tuning_record:
     score_mean: 198.52
     pruned_at: null
     scores: [198.72, 199.89, 196.96]
+    changed:
+      epochs: 80
+      ent_coef: 0.05
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 11.3
     config:
@@ -795,6 +1054,12 @@ tuning_record:
     score_mean: 200.0
     pruned_at: null
     scores: [200.0, 200.0, 200.0]
+    changed:
+      epochs: 80
+      vf_coef: 0.25
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 10.7
     config:
@@ -820,6 +1085,11 @@ tuning_record:
     score_mean: 197.94
     pruned_at: null
     scores: [197.66, 199.91, 196.24]
+    changed:
+      epochs: 80
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 8.5
     config:
@@ -845,6 +1115,12 @@ tuning_record:
     score_mean: 199.65
     pruned_at: null
     scores: [200.0, 199.24, 199.72]
+    changed:
+      epochs: 80
+      vf_coef: 1.0
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 3
     train_s_median: 7.5
     config:
@@ -870,6 +1146,12 @@ tuning_record:
     score_mean: 123.65
     pruned_at: null
     scores: [100.02, 121.76, 149.17]
+    changed:
+      epochs: 80
+      vf_coef: 0
+      hidden_sizes: [128, 128]
+      eval_every: 0
+      stop_score: null
     seeds_passed: 0
     train_s_median: 7.9
     config:
@@ -896,6 +1178,7 @@ tuning_record:
     score_mean: 238.05
     pruned_at: null
     scores: [257.95, 245.82, 210.37]
+    changed: {epochs: 150, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 69.1
     config: {epochs: 150, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -908,6 +1191,7 @@ tuning_record:
     score_mean: 250.52
     pruned_at: null
     scores: [246.1, 244.91, 226.68, 273.31, 261.61]
+    changed: {epochs: 200, eval_every: 0, stop_score: null}
     seeds_passed: 5
     train_s_median: 84.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -920,6 +1204,7 @@ tuning_record:
     score_mean: 232.33
     pruned_at: null
     scores: [213.98, 230.52, 252.5]
+    changed: {epochs: 200, obs_norm: false, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 95.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -932,6 +1217,7 @@ tuning_record:
     score_mean: 203.61
     pruned_at: null
     scores: [261.07, 189.83, 159.92]
+    changed: {epochs: 200, vf_coef: 0.25, eval_every: 0, stop_score: null}
     seeds_passed: 1
     train_s_median: 104.2
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -944,6 +1230,7 @@ tuning_record:
     score_mean: 260.6
     pruned_at: null
     scores: [250.88, 267.38, 263.53]
+    changed: {epochs: 200, ent_coef: 0, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 95.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -956,6 +1243,7 @@ tuning_record:
     score_mean: 239.23
     pruned_at: null
     scores: [246.1, 244.91, 226.68]
+    changed: {epochs: 200, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 91.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -968,6 +1256,7 @@ tuning_record:
     score_mean: 243.61
     pruned_at: null
     scores: [246.84, 252.15, 231.84]
+    changed: {epochs: 200, ent_coef: 0.001, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 91.7
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -980,6 +1269,7 @@ tuning_record:
     score_mean: 238.9
     pruned_at: null
     scores: [271.99, 179.6, 265.11]
+    changed: {epochs: 200, ent_coef: 0.01, eval_every: 0, stop_score: null}
     seeds_passed: 2
     train_s_median: 94.6
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -992,6 +1282,7 @@ tuning_record:
     score_mean: 156.2
     pruned_at: null
     scores: [161.11, 145.36, 162.14]
+    changed: {epochs: 200, ent_coef: 0.05, eval_every: 0, stop_score: null}
     seeds_passed: 0
     train_s_median: 93.0
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -1004,6 +1295,7 @@ tuning_record:
     score_mean: 256.32
     pruned_at: null
     scores: [267.59, 256.06, 245.3]
+    changed: {epochs: 200, vf_coef: 1.0, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 89.3
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -1016,6 +1308,7 @@ tuning_record:
     score_mean: 46.84
     pruned_at: null
     scores: [-77.3, 104.14, 113.7]
+    changed: {epochs: 200, vf_coef: 0, eval_every: 0, stop_score: null}
     seeds_passed: 0
     train_s_median: 83.4
     config: {epochs: 200, num_envs: 16, gamma: 0.999, gae_lambda: 0.98, lr: 0.001, num_steps: 256, minibatch_size: 512,
@@ -1029,6 +1322,7 @@ tuning_record:
     score_mean: -4.51
     pruned_at: null
     scores: [-4.33, -5.01, -4.24, -4.61, -4.38]
+    changed: {epochs: 100, gamma: 0.99, eval_every: 0, stop_score: null}
     seeds_passed: 5
     train_s_median: 110.9
     config: {epochs: 100, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1042,6 +1336,7 @@ tuning_record:
     score_mean: -3.97
     pruned_at: null
     scores: [-3.91, -3.96, -4.02]
+    changed: {eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 178.0
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1055,6 +1350,7 @@ tuning_record:
     score_mean: -4.63
     pruned_at: null
     scores: [-4.33, -5.19, -4.14, -4.32, -4.39, -5.1, -4.98, -4.76, -4.18, -4.87]
+    changed: {gamma: 0.99, eval_every: 0, stop_score: null}
     seeds_passed: 10
     train_s_median: 157.7
     config: {epochs: 150, num_envs: 16, gamma: 0.99, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1068,6 +1364,7 @@ tuning_record:
     score_mean: -3.98
     pruned_at: null
     scores: [-3.92, -3.91, -3.94, -4.02, -3.85, -3.96, -4.02, -4.12, -3.88, -4.17]
+    changed: {eval_every: 0, stop_score: null}
     seeds_passed: 10
     train_s_median: 156.9
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1081,6 +1378,7 @@ tuning_record:
     score_mean: -3.93
     pruned_at: null
     scores: [-3.92, -3.91, -3.94]
+    changed: {eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 162.5
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1094,6 +1392,7 @@ tuning_record:
     score_mean: -3.91
     pruned_at: null
     scores: [-3.98, -3.9, -3.85]
+    changed: {ent_coef: 0.001, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 153.3
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1107,6 +1406,7 @@ tuning_record:
     score_mean: -3.87
     pruned_at: null
     scores: [-3.91, -3.85, -3.84]
+    changed: {ent_coef: 0.01, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 162.0
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1120,6 +1420,7 @@ tuning_record:
     score_mean: -3.9
     pruned_at: null
     scores: [-3.96, -3.86, -3.89]
+    changed: {vf_coef: 0.25, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 166.6
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1133,6 +1434,7 @@ tuning_record:
     score_mean: -3.87
     pruned_at: null
     scores: [-3.92, -3.8, -3.88]
+    changed: {ent_coef: 0.05, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 160.0
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1146,6 +1448,7 @@ tuning_record:
     score_mean: -3.93
     pruned_at: null
     scores: [-3.92, -3.91, -3.94]
+    changed: {eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 164.3
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1159,6 +1462,7 @@ tuning_record:
     score_mean: -4.4
     pruned_at: null
     scores: [-4.52, -4.24, -4.43]
+    changed: {obs_norm: false, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 165.5
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1172,6 +1476,7 @@ tuning_record:
     score_mean: -3.89
     pruned_at: null
     scores: [-3.93, -3.87, -3.87]
+    changed: {vf_coef: 1.0, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 176.7
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1185,6 +1490,7 @@ tuning_record:
     score_mean: -3.98
     pruned_at: null
     scores: [-4.06, -3.97, -3.9]
+    changed: {init_log_std: 0.0, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 156.7
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1198,6 +1504,7 @@ tuning_record:
     score_mean: -3.92
     pruned_at: null
     scores: [-4.0, -3.78, -3.99]
+    changed: {reward_scale: false, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 146.4
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
@@ -1211,6 +1518,7 @@ tuning_record:
     score_mean: -6.68
     pruned_at: null
     scores: [-6.84, -6.3, -6.91]
+    changed: {vf_coef: 0, eval_every: 0, stop_score: null}
     seeds_passed: 3
     train_s_median: 155.0
     config: {epochs: 150, num_envs: 16, gamma: 0.95, gae_lambda: 0.95, lr: 0.001, num_steps: 512, minibatch_size: 512,
