@@ -28,7 +28,6 @@ import sqlalchemy
 import yaml
 
 import ppo
-import tune
 
 pytestmark = pytest.mark.slow  # a real server and tune.py trainings in subprocesses
 
@@ -204,7 +203,7 @@ def load_trials(url):
 
 
 def text_above_record(path):
-    return path.read_text().split(tune.RECORD_MARKER)[0]
+    return path.read_text().split("\n" + ppo.RESULTS_KEY + ":")[0]
 
 
 def test_two_machines_share_one_postgresql_study(machines):
