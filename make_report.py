@@ -78,10 +78,8 @@ def bench_runs(env, kind):
         return load(path), f"python bench_ppo.py --env {env} --seeds 0-9 --csv {path} (at commit {EARLIER_COMMIT})"
     names = final_block_candidates(env)
     rows = [row for name in names for row in load(f"{CANDIDATES}/{name}.csv") or []]
-    commands = [f"python bench_ppo.py --env {env} --config {CANDIDATES}/{name}.yaml --seeds "
-                f"{','.join(str(r['seed']) for r in load(f'{CANDIDATES}/{name}.csv') or [])} --csv "
-                f"{CANDIDATES}/{name}.csv" for name in names]
-    return rows or None, "; ".join(commands) or f"python bench_ppo.py --env {env} --config <final block> --seeds ..."
+    commands = "; ".join(f"python {plan.candidate_command(name)}" for name in names)
+    return rows or None, commands or f"python bench_ppo.py --env {env} --config <the final block> --seeds ..."
 
 
 def load_bench(env, kind):

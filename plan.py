@@ -26,6 +26,13 @@ NPG_SEEDS = "0-19"
 # figures are the candidate runs, in CANDIDATES, whose block is the final one.
 VALIDATION_CSV = "answers/bench/{env}__validation.csv"
 CANDIDATES = "answers/bench/candidates"
+# The candidate blocks tried on tuning seeds: name -> (env, seeds) of CANDIDATES/<name>.yaml and .csv.
+CANDIDATE_RUNS = {
+    "cp_a": ("CartPole-v0", "100-109"), "cp_b": ("CartPole-v0", "100-109"), "cp_c": ("CartPole-v0", "100-109"),
+    "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
+    "ll_c": ("LunarLander-v2", "100,108,2,3,5,6"),
+    "re_a": ("Reacher-v4", "0-4"), "re_b": ("Reacher-v4", "1,4,5"),
+}
 # Section 2.7's sweeps, each as the values its command passes (yaml spelling): the one-factor
 # sweeps run on every env, the ablations switch off what only some envs' blocks use.
 ONE_FACTOR_SWEEPS = {"ent_coef": "0 0.001 0.01 0.05", "vf_coef": "0 0.25 0.5 1.0"}
@@ -39,6 +46,11 @@ SWEEPS = ([(env, param, values) for env in PPO_ENVS for param, values in ONE_FAC
 
 def bench_command(env):
     return f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS[env]} --csv {VALIDATION_CSV.format(env=env)}"
+
+
+def candidate_command(name):
+    env, seeds = CANDIDATE_RUNS[name]
+    return f"bench_ppo.py --env {env} --config {CANDIDATES}/{name}.yaml --seeds {seeds} --csv {CANDIDATES}/{name}.csv"
 
 
 def sweep_paths(env, param):
@@ -70,10 +82,11 @@ STEPS = {
     )],
     "report": [("make_report.py", ["answers/answers.md", "answers/answers.pdf", "README.md"])],
     "bench": [(bench_command(env), [VALIDATION_CSV.format(env=env)]) for env in PPO_ENVS],
+    "candidates": [(candidate_command(name), [f"{CANDIDATES}/{name}.csv"]) for name in CANDIDATE_RUNS],
     "sweeps": [(sweep_command(env, param, values), sweep_paths(env, param) + RECORD)
                for env, param, values in SWEEPS],
 }
-DEFAULT_PARTS = ["npg", "ppo", "report"]  # the long parts, bench and sweeps, only when asked for
+DEFAULT_PARTS = ["npg", "ppo", "report"]  # the long parts (bench, candidates, sweeps) only when asked for
 
 
 def commands(parts):

@@ -1,8 +1,9 @@
 """Regenerate every committed artefact: trained agents, their logs, plots and GIFs.
 
     python reproduce.py                  # npg, ppo, report, in order (about 6 minutes on 2 cores)
-    python reproduce.py --only ppo       # one part: npg, ppo, report, bench, sweeps
+    python reproduce.py --only ppo       # one part: npg, ppo, report, bench, candidates, sweeps
     python reproduce.py --only bench     # the validation-seed benchmarks of answers/bench/
+    python reproduce.py --only candidates  # the candidate blocks' runs on tuning seeds
     python reproduce.py --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
 
 The report is built from the committed benchmark and sweep logs, so the default run leaves those

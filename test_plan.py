@@ -5,6 +5,8 @@ import re
 import subprocess
 import sys
 
+import yaml
+
 import plan
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -63,3 +65,12 @@ def test_plan_and_reproduce_load_no_numerical_library():
     code = "import reproduce, sys; print(sorted({'numpy', 'torch', 'optuna'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], cwd=HERE, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_every_candidate_block_has_its_command_in_the_plan():
+    folder = os.path.join(HERE, plan.CANDIDATES)
+    names = {file[:-len(".yaml")] for file in os.listdir(folder) if file.endswith(".yaml")}
+    assert names == set(plan.CANDIDATE_RUNS)
+    for name, (env, _) in plan.CANDIDATE_RUNS.items():
+        with open(os.path.join(folder, name + ".yaml")) as f:
+            assert list(yaml.safe_load(f)) == [env], name
