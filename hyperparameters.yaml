@@ -24,7 +24,7 @@ CartPole-v0:
   stop_score: 199.5      # 198 let a policy with rare early falls through (196.70 on 100 fresh episodes, cp_b)
 
 LunarLander-v2:
-  epochs: 300            # budget (1.2M steps); candidates stopped after a median of 336k (ll_b)
+  epochs: 400            # budget (1.6M steps): 300 ran out on validation seed 1000 of the first block
   num_envs: 16
   gamma: 0.999           # episodes of up to 1000 steps: the landing bonus comes at the end
   gae_lambda: 0.98
@@ -40,6 +40,7 @@ LunarLander-v2:
   obs_norm: true         # rolling mean at 200 after 262k steps instead of 340k (sweep, seeds 0-2)
   eval_every: 4
   stop_score: 230.0      # 220 returned a policy scoring 214.29 on fresh episodes (ll_a, seed 2)
+  confirm_stop: true     # without it the first block returned 212.20 on validation seed 1003; ll_c: 227-248
 
 Reacher-v4:
   epochs: 150            # budget (1.2M steps)
