@@ -6,10 +6,11 @@
 Part 1 (effect): short PPO (CartPole-v0 block, 4 iterations) and NPG (N=20, T=3) trainings run
 in fresh interpreters, pinned and unpinned, under outside settings that stand in for other CPUs
 (experiments.STAND_IN_CPUS), and with one pin at a time. Equal fingerprints mean bit-identical
-weights and logs. Part 2 (cost): the CartPole-v0 block's full training and the handout's NPG run
-(N=100, T=20), timed inside fresh interpreters with no pin, each pin alone, and all pins;
-settings alternate within each repeat so that a change of machine load hits all of them, and
-each figure is the median over the repeats.
+weights and logs. Part 2 (cost): 60 iterations of the CartPole-v0 block without evaluation (61,440
+env steps, about a full training's worth) and the handout's NPG run (N=100, T=20), timed inside
+fresh interpreters with no pin, each pin alone, and all pins; settings alternate within each
+repeat so that a change of machine load hits all of them, and each figure is the median over the
+repeats.
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
@@ -21,11 +22,13 @@ import sys
 from common import HelpFormatter, positive_int
 from experiments import HERE, STAND_IN_CPUS, fingerprints_in_subprocess
 
+# A fixed amount of work: with evaluation during training, two code paths would stop at different
+# iterations, and the time would measure the stopping point instead of the kernels.
 TIMED = """
 import time
 import numpy as np
 import ppo, train_npg
-config = ppo.load_hyperparameters("CartPole-v0")
+config = {**ppo.load_hyperparameters("CartPole-v0"), "epochs": 60, "eval_every": 0}
 start = time.perf_counter()
 ppo.train(env_id="CartPole-v0", **config, save_dir=None, progress=False)
 middle = time.perf_counter()
@@ -62,7 +65,7 @@ def timed(setting):
 def cost(repeats):
     settings = ["off"] + list(cpu_pin.PINS) + ["all"]
     times = {setting: [] for setting in settings}
-    print(f"part 2: training seconds, median of {repeats} (CartPole-v0 PPO block; NPG N=100 T=20)")
+    print(f"part 2: training seconds, median of {repeats} (CartPole-v0 PPO block, 60 iterations; NPG N=100 T=20)")
     for repeat in range(repeats):
         for setting in settings:
             times[setting].append(timed(setting))

@@ -14,6 +14,7 @@ import argparse
 import collections
 import copy
 import inspect
+import io
 import os
 import pickle
 import random
@@ -575,8 +576,12 @@ def save_model(policy, path):
     mode = policy.training
     policy.eval()
     history = policy.__dict__.pop("history", None)  # the log goes to the CSV, not the model
-    with atomic_path(path) as tmp:
-        torch.save(policy, tmp)
+    # Through a buffer: torch.save names the archive's folder after the file it writes, which
+    # would put the temporary name into the bytes, and the same model would not save the same.
+    buffer = io.BytesIO()
+    torch.save(policy, buffer)
+    with atomic_path(path) as tmp, open(tmp, "wb") as f:
+        f.write(buffer.getvalue())
     if history is not None:
         policy.history = history
     policy.train(mode)

@@ -513,6 +513,14 @@ def test_saved_model_loads_with_plain_torch_load(tmp_path):
     torch.testing.assert_close(loaded.obs_norm.mean, policy.obs_norm.mean)
 
 
+def test_the_same_model_saves_the_same_bytes(tmp_path):
+    policy = ActorCritic(4, 2, obs_norm=True)
+    ppo.save_model(policy, tmp_path / "a.pt")
+    ppo.save_model(policy, tmp_path / "b.pt")
+    assert (tmp_path / "a.pt").read_bytes() == (tmp_path / "b.pt").read_bytes()
+    assert torch.equal(torch.load(tmp_path / "a.pt").actor[0].weight, policy.actor[0].weight)
+
+
 def test_same_seed_same_result():
     kwargs = dict(env_id="CartPole-v0", epochs=3, num_envs=2, num_steps=32, minibatch_size=16,
                   seed=7, save_dir=None, progress=False)
