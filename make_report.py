@@ -704,11 +704,11 @@ def section_action_spaces(report, facts):
                "the grader's plain env does not. On top of these, the final Reacher block sets three scaling "
                "choices. Each row below removes one of them (LunarLander's observation normalisation is shown "
                "for comparison), on training seeds 0-2, made by `python sweeps.py --env <env> --param <name> "
-               "--values <value> --seeds 0-2` with the row's name=value; the final block's row is the same seeds' "
-               "runs in that block's seed benchmark (`python bench_ppo.py --env <env> --seeds 0-9` at commit "
-               "{EARLIER_COMMIT}). A run is fixed by its "
-               "configuration and seed: of the sweeps' runs that repeat a final block, %d of %d score exactly "
-               "what the benchmark's run of the same seed scored." % final_block_repeats())
+               "--values <value> --seeds 0-2` with the row's name=value; the first row is the same seeds' "
+               "runs of the block the sweeps ran, in its seed benchmark (`python bench_ppo.py --env <env> --seeds "
+               "0-9` at commit %s). A run is fixed by its configuration and seed: of the sweeps' runs that repeat "
+               "that block, %d of %d score exactly what the benchmark's run of the same seed scored."
+               % (EARLIER_COMMIT, *final_block_repeats()))
     rows = ablation_rows(report)
     report.table(["env", "change from the final block", "mean score", "worst seed", "seeds",
                   "median env steps to target (seeds reaching it)"], rows)
@@ -737,8 +737,8 @@ def section_sample_efficiency(report, facts):
                   "committed model (seed 42): target reached after"], rows)
     if medians:
         order = sorted(medians, key=lambda e: medians[e][0])
-        report.add(f"Measured (`python bench_ppo.py --env <env> --seeds {VALIDATION_SEEDS}`, rolling mean of the last 100 training "
-                   "episodes; the last column from `learned_policy/<env>/metrics.csv`, written by `python ppo.py --env "
+        report.add("Measured (`python bench_ppo.py --env <env>`, on each env's validation seeds, rolling mean of "
+                   "the last 100 training episodes; the last column from `learned_policy/<env>/metrics.csv`, written by `python ppo.py --env "
                    "<env>` with the block's seed 42): ordered by env steps, " +
                    ", ".join(f"{env} {medians[env][0]:,.0f} (reached by {medians[env][1]}/{medians[env][2]} seeds)"
                              for env in order) + ". " + sample_reading(facts))
