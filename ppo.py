@@ -597,29 +597,15 @@ def save_run(policy, history, folder, env_id):
                ylabel="mean return (last 100 episodes)", target=TARGETS.get(env_id))
 
 
-def episode_returns(model, env, num_ep=100):
-    """Total reward of each of num_ep episodes of `model` on `env`, reset with seeds from np.random."""
-    totals = []
-    for _ in range(num_ep):
-        obs, _ = env.reset(seed=np.random.randint(2**30))
-        done, total = False, 0.0
-        while not done:
-            with torch.no_grad():
-                action, _, _, _ = model.action_value(torch.as_tensor(obs, dtype=torch.float32))
-            obs, reward, terminated, truncated, _ = env.step(action.numpy())
-            total += reward
-            done = terminated or truncated
-        totals.append(total)
-    return np.array(totals)
-
-
 def val(model, env, num_ep=100):
     """Average total reward of `model` over num_ep episodes of `env`.
 
     ValueError, naming both shapes, if the model was made for another env's spaces.
     """
     check_fits(model, env)
-    return float(episode_returns(model, env, num_ep).mean())
+    # The starter's val: one env, each episode reset with a seed drawn from np.random.
+    return float(np.mean([run_episodes(model, [env], [np.random.randint(2**30)]).totals[0]
+                          for _ in range(num_ep)]))
 
 
 def load_model(path, env_id=None):
