@@ -67,10 +67,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
     policy = ppo.train(env_id=env_id, **{**config, "seed": seed}, save_dir=None, progress=False,
                        callback=callback)
     train_s = time.perf_counter() - start
-    envs = [gym.make(env_id) for _ in range(num_ep)]
-    totals = ppo.run_episodes(policy, envs, ppo.evaluation_seeds(seed + EVAL_SEED_OFFSET, num_ep)).totals
-    for env in envs:
-        env.close()
+    totals = ppo.evaluate(policy, env_id, num_ep, seed + EVAL_SEED_OFFSET).totals
     last = policy.history[-1]
     steps = last["env_steps"]
     target = plan.TARGETS.get(env_id, float("inf"))

@@ -498,6 +498,9 @@ def seed_everything(seed):
     torch.manual_seed(seed)
 
 
+Episodes = collections.namedtuple("Episodes", "totals lengths timed_out last_rewards")
+
+
 def run_episodes(model, envs, seeds):
     """Run one episode per env, each reset with its seed and stepped to its end, all together.
 
@@ -527,9 +530,6 @@ def run_episodes(model, envs, seeds):
                 still_running.append(i)
         running = np.array(still_running, dtype=int)
     return Episodes(totals, lengths, timed_out, last_rewards)
-
-
-Episodes = collections.namedtuple("Episodes", "totals lengths timed_out last_rewards")
 
 
 def endings_summary(env_id, episodes):
@@ -779,11 +779,16 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
-def evaluation_seeds(seed, episodes):
-    """Reset seeds of `episodes` evaluation episodes, and torch's seed for their actions."""
+def evaluate(model, env_id, episodes, seed):
+    """Episodes of `model` on `episodes` plain envs of env_id, repeatable from `seed`: it draws the
+    reset seeds and seeds torch's generator, which samples the actions."""
+    envs = [gym.make(env_id) for _ in range(episodes)]
     seeds = np.random.default_rng(seed).integers(2**31, size=episodes)
     torch.manual_seed(seed)
-    return seeds
+    result = run_episodes(model, envs, seeds)
+    for env in envs:
+        env.close()
+    return result
 
 
 def training_command(args):
@@ -797,11 +802,8 @@ def run_evaluation(args):
         model = load_model(os.path.join(args.out, args.env, "model.pt"), args.env)
     except ValueError as exc:
         raise ValueError(f"{exc}; to train one: {training_command(args)}") from None
-    envs = [gym.make(args.env) for _ in range(args.episodes)]
-    episodes = run_episodes(model, envs, evaluation_seeds(args.eval_seed, args.episodes))
+    episodes = evaluate(model, args.env, args.episodes, args.eval_seed)
     totals = episodes.totals
-    for env in envs:
-        env.close()
     print(evaluation_summary(args.env, totals) + "; " + endings_summary(args.env, episodes))
     if args.record:
         def act(obs):
