@@ -27,7 +27,6 @@ import zipfile
 import gymnasium as gym
 import numpy as np
 import torch
-import torch.nn as nn
 import yaml
 
 from common import (
@@ -110,30 +109,45 @@ class Adam:
     theta <- theta - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)
 
     Written out because the first torch.optim optimizer a process builds imports torch._dynamo,
-    about 2 s of every training's start-up on these machines.
+    about 2 s of every training's start-up on these machines. The parameters and their gradients
+    become views into one flat tensor each, so that a step and the gradient-norm clip are a few
+    operations on all parameters at once instead of a few per layer (the network is small enough
+    that the per-operation cost is what counts).
     """
 
     def __init__(self, params, lr, betas=(0.9, 0.999), eps=1e-8):
         self.params = list(params)
         self.lr, self.betas, self.eps, self.t = lr, betas, eps, 0
-        self.m = [torch.zeros_like(p) for p in self.params]
-        self.v = [torch.zeros_like(p) for p in self.params]
+        self.flat = torch.cat([p.detach().reshape(-1) for p in self.params])
+        self.grad = torch.zeros_like(self.flat)
+        offset = 0
+        for p in self.params:
+            view = slice(offset, offset + p.numel())
+            p.data = self.flat[view].view_as(p)
+            # backward adds into an existing .grad in place, so these stay views of self.grad.
+            p.grad = self.grad[view].view_as(p)
+            offset += p.numel()
+        self.m, self.v = torch.zeros_like(self.flat), torch.zeros_like(self.flat)
 
     def zero_grad(self):
-        for p in self.params:
-            p.grad = None
+        self.grad.zero_()
+
+    @torch.no_grad()
+    def clip_grad_norm(self, max_norm):
+        """Scale the gradient to a norm of at most max_norm, as torch.nn.utils.clip_grad_norm_
+        does (its 1e-6 included); returns the norm before clipping."""
+        norm = self.grad.norm()
+        self.grad.mul_(torch.clamp(max_norm / (norm + 1e-6), max=1.0))
+        return norm
 
     @torch.no_grad()
     def step(self):
         self.t += 1
         b1, b2 = self.betas
         bias1, bias2 = 1 - b1**self.t, 1 - b2**self.t
-        for p, m, v in zip(self.params, self.m, self.v):
-            if p.grad is None:
-                continue
-            m.mul_(b1).add_(p.grad, alpha=1 - b1)
-            v.mul_(b2).addcmul_(p.grad, p.grad, value=1 - b2)
-            p.addcdiv_(m, (v / bias2).sqrt_().add_(self.eps), value=-self.lr / bias1)
+        self.m.mul_(b1).add_(self.grad, alpha=1 - b1)
+        self.v.mul_(b2).addcmul_(self.grad, self.grad, value=1 - b2)
+        self.flat.addcdiv_(self.m, (self.v / bias2).sqrt_().add_(self.eps), value=-self.lr / bias1)
 
 
 def make_env(env_id, **kwargs):
@@ -303,7 +317,7 @@ def update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_
                                    batch["logprobs"][idx], batch["returns"][idx], clip_ratio, ent_coef, vf_coef)
             optimizer.zero_grad()
             terms["loss"].backward()
-            nn.utils.clip_grad_norm_(policy.parameters(), max_grad_norm)
+            optimizer.clip_grad_norm(max_grad_norm)
             optimizer.step()
             for name, term in terms.items():
                 stats[name].append(term.detach())

@@ -419,6 +419,27 @@ def test_adam_matches_torch_optim_adam():
         torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
 
 
+def test_adam_clip_matches_torch_clip_grad_norm_and_keeps_gradients_in_its_buffer():
+    torch.manual_seed(0)
+    ours = ContinuousActorCritic(3, 2, hidden_sizes=(5,))
+    reference = copy.deepcopy(ours)
+    adam = ppo.Adam(ours.parameters(), lr=0.01)
+    x, a = torch.randn(6, 3), torch.randn(6, 2)
+    for max_norm in (1e-3, 1e3):  # clipped, then left alone
+        adam.zero_grad()
+        reference.zero_grad()
+        for model in (ours, reference):
+            _, log_prob, _, value = model.action_value(x, a)
+            (log_prob.sum() + value.pow(2).sum()).backward()
+        norm = adam.clip_grad_norm(max_norm)
+        torch_norm = torch.nn.utils.clip_grad_norm_(reference.parameters(), max_norm)
+        torch.testing.assert_close(norm, torch_norm)
+        for p, q in zip(ours.parameters(), reference.parameters()):
+            torch.testing.assert_close(p.grad, q.grad)
+            assert p.grad.data_ptr() >= adam.grad.data_ptr()  # still a view of the flat gradient
+        assert adam.grad.abs().sum() > 0
+
+
 # --- evaluation during training --------------------------------------------------------------
 
 class ScriptedEvaluator:
