@@ -31,6 +31,7 @@ CANDIDATE_RUNS = {
     "cp_a": ("CartPole-v0", "100-109"), "cp_b": ("CartPole-v0", "100-109"), "cp_c": ("CartPole-v0", "100-109"),
     "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_c": ("LunarLander-v2", "100,108,2,3,5,6"),
+    "ll_d": ("LunarLander-v2", "100,108,2,3,5,6"),
     "re_a": ("Reacher-v4", "0-4"), "re_b": ("Reacher-v4", "1,4,5"),
 }
 # Section 2.7's sweeps, each as the values its command passes (yaml spelling): the one-factor
@@ -87,6 +88,37 @@ STEPS = {
                for env, param, values in SWEEPS],
 }
 DEFAULT_PARTS = ["npg", "ppo", "report"]  # the long parts (bench, candidates, sweeps) only when asked for
+
+# The trainings of these parts give the same files whatever runs beside them, so reproduce.py runs
+# their chains at once, one per core. A chain is a step and the steps that read what it wrote (a
+# GIF is recorded from the model its training saved). The measurement parts (bench, candidates,
+# sweeps) time their runs: they run one command at a time with nothing beside them, and the
+# report waits for everything before it.
+PARALLEL_PARTS = ("npg", "ppo")
+NEEDS = {"train_npg.py --eval --record answers/npg_cartpole.gif": "train_npg.py",
+         **{f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif": f"ppo.py --env {env}" for env in PPO_ENVS}}
+
+
+def stages(parts):
+    """The commands of `parts` as stages run one after another. A stage is a list of chains that
+    may run at once (those of consecutive parallel parts together), a chain a list of commands
+    run in order."""
+    result, last_parallel = [], False
+    for part in parts:
+        if part not in PARALLEL_PARTS:
+            result += [[[command]] for command in commands([part])]
+            last_parallel = False
+            continue
+        if not last_parallel:
+            result.append([])
+        chains = result[-1]
+        for command in commands([part]):
+            if command in NEEDS:
+                next(chain for chain in chains if NEEDS[command] in chain).append(command)
+            else:
+                chains.append([command])
+        last_parallel = True
+    return result
 
 
 def commands(parts):

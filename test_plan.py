@@ -74,3 +74,22 @@ def test_every_candidate_block_has_its_command_in_the_plan():
     for name, (env, _) in plan.CANDIDATE_RUNS.items():
         with open(os.path.join(folder, name + ".yaml")) as f:
             assert list(yaml.safe_load(f)) == [env], name
+
+
+def test_stages_run_every_command_once_and_each_after_what_it_needs():
+    parts = list(plan.STEPS)
+    planned = plan.stages(parts)
+    flat = [command for stage in planned for chain in stage for command in chain]
+    assert sorted(flat) == sorted(plan.commands(parts))
+    for stage in planned:
+        for chain in stage:
+            for command in chain:
+                if command in plan.NEEDS:
+                    assert chain.index(plan.NEEDS[command]) < chain.index(command)
+    # A measurement runs alone: its stage holds that one command.
+    measured = set(plan.commands(["bench", "candidates", "sweeps"]))
+    assert all(stage == [[stage[0][0]]] for stage in planned if stage[0][0] in measured)
+    # The report comes after every training.
+    report = next(i for i, stage in enumerate(planned) if stage == [["make_report.py"]])
+    trainings = set(plan.commands(plan.PARALLEL_PARTS))
+    assert all(i < report for i, stage in enumerate(planned) for chain in stage for c in chain if c in trainings)
