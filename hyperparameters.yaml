@@ -6,37 +6,37 @@
 # yaml file beside each CSV); they used tuning seeds 0-9 and 100-114, never the validation seeds.
 CartPole-v0:
   epochs: 150            # budget (154k steps); candidates stopped after a median of 61k (cp_c)
-  num_envs: 16
-  gamma: 0.995
-  gae_lambda: 0.98
-  lr: 0.001
-  num_steps: 64
-  minibatch_size: 512
+  num_envs: 16           # 16 x 64 steps: 4.1 s median against 7.0 s for 8 x 128, 8/10 and 9/10 seeds >= 195 (record trials 2, 0)
+  gamma: 0.995           # 0.995 with gae_lambda 0.98 (and 80 epochs): 9/10 seeds; 0.99 with 0.95 (60 epochs): 8/10 (trials 24, 2)
+  gae_lambda: 0.98       # see gamma
+  lr: 0.001              # 0.002 (8 x 128 steps): 8/10 seeds, 195.17; 0.001: 9/10, 198.42 (trials 3, 0)
+  num_steps: 64          # see num_envs
+  minibatch_size: 512    # the given block's value (trial 2 changed it with num_envs and num_steps); not varied alone
   clip_ratio: 0.2
   ent_coef: 0.0          # 0.001-0.05 all kept the target on seeds 0-2 (sweep); 0 is the simplest
   vf_coef: 0.5
-  update_epochs: 10
+  update_epochs: 10      # the given block's value; not varied alone
   seed: 42
-  anneal_lr: true
-  obs_norm: true
+  anneal_lr: true        # the given block's value; not varied alone
+  obs_norm: true         # the given block's value; not varied alone on CartPole
   hidden_sizes: [64, 64] # 128x128: 9.3 s median against 5.4 s, worst seed 195.82 against 196.70 (cp_a, cp_b)
   eval_every: 5
   stop_score: 199.5      # 198 let a policy with rare early falls through (196.70 on 100 fresh episodes, cp_b)
 
 LunarLander-v2:
   epochs: 400            # budget (1.6M steps): 300 ran out on validation seed 1000 of the first block
-  num_envs: 16
+  num_envs: 16           # the given block's value (record trial 1); not varied alone
   gamma: 0.999           # episodes of up to 1000 steps: the landing bonus comes at the end
-  gae_lambda: 0.98
-  lr: 0.001
-  num_steps: 256
-  minibatch_size: 512
+  gae_lambda: 0.98       # the given block's value; not varied alone
+  lr: 0.001              # the given block's value; not varied alone
+  num_steps: 256         # the given block's value; not varied alone
+  minibatch_size: 512    # the given block's value; not varied alone
   clip_ratio: 0.2
-  ent_coef: 0.005
+  ent_coef: 0.005        # 0-0.01 kept 2-3 of seeds 0-2 >= 200 (sweep, trials 5-8); 0.05 none (trial 9)
   vf_coef: 0.5
-  update_epochs: 8
+  update_epochs: 8       # the given block's value; not varied alone
   seed: 42
-  anneal_lr: true
+  anneal_lr: true        # the given block's value; not varied alone
   obs_norm: true         # rolling mean at 200 after 262k steps instead of 340k (sweep, seeds 0-2)
   eval_every: 4
   stop_score: 230.0      # 220 returned a policy scoring 214.29 on fresh episodes (ll_a, seed 2)
@@ -44,20 +44,20 @@ LunarLander-v2:
 
 Reacher-v4:
   epochs: 150            # budget (1.2M steps)
-  num_envs: 16
+  num_envs: 16           # the given block's value (record trial 0); not varied alone
   gamma: 0.95            # hardest seeds -5.19/-5.10/-4.98 at gamma 0.99 -> -3.91/-3.96/-4.02
-  gae_lambda: 0.95
-  lr: 0.001
-  num_steps: 512
-  minibatch_size: 512
+  gae_lambda: 0.95       # the given block's value; not varied alone
+  lr: 0.001              # the given block's value; not varied alone
+  num_steps: 512         # the given block's value; not varied alone
+  minibatch_size: 512    # the given block's value; not varied alone
   clip_ratio: 0.2
-  ent_coef: 0.0
+  ent_coef: 0.0          # 0-0.05 all scored -3.87 to -3.93 on seeds 0-2 (sweep, trials 4-8); 0 is the simplest
   vf_coef: 0.5
-  update_epochs: 10
+  update_epochs: 10      # the given block's value; not varied alone
   seed: 42
-  anneal_lr: true
+  anneal_lr: true        # the given block's value; not varied alone
   obs_norm: true         # -4.40 without it against -3.93 (ablation, seeds 0-2)
-  reward_scale: true
+  reward_scale: true     # -3.92 without it against -3.93 on seeds 0-2 (ablation, trial 13): kept from the given block
   init_log_std: -1.0     # std 0.37 at the start: log-std 0 reached the target later (204,800 vs 131,072 steps)
   eval_every: 5
   stop_score: -4.3       # -4.5 returned policies scoring -4.69 and -4.74 on fresh episodes (re_a)
