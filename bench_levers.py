@@ -183,7 +183,7 @@ def print_breakdown(env_id):
         collect = costs["collection step"] * steps / 1e6
         simulator = costs["  envs.step (the simulator)"] * steps / 1e6
         update = costs["gradient step"] * updates / 1e6
-        print(f"  {label}: an iteration is {steps} collection steps ({collect:.2f} s, {simulator:.2f} s of it "
+        print(f"  {label}: an iteration is {steps} collection steps ({collect:.3f} s, {simulator:.3f} s of it "
               f"the simulator) and {updates} gradient steps ({update:.3f} s): "
               f"{(collect + update) / simulator:.2f}x the simulator alone")
 
