@@ -258,6 +258,16 @@ def fail(message, code=2):
     sys.exit(code)
 
 
+def run_command(body, interrupted="interrupted"):
+    """body()'s exit code; a ValueError or Ctrl-C ends the script with one line instead of a traceback."""
+    try:
+        return body()
+    except ValueError as exc:
+        fail(str(exc))
+    except KeyboardInterrupt:
+        fail(interrupted, code=130)
+
+
 def _checked(kind, name, predicate):
     def parse(text):
         try:

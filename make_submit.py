@@ -30,7 +30,7 @@ import tempfile
 import time
 import zipfile
 
-from common import atomic_path, fail
+from common import atomic_path, run_command
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_ZIP = os.path.join(HERE, "submit.zip")
@@ -360,15 +360,13 @@ def parse_args(argv):
 def main(argv=None, repo=HERE):
     """The command line; `repo` is the repository to zip (the tests give it small ones of their own)."""
     args = parse_args(argv)
-    try:
+
+    def body():
         if args.check is not None:
             return check(args.check, args.quick)
         build(repo, args.out or os.path.join(repo, "submit.zip"))
         return 0
-    except ValueError as exc:
-        fail(str(exc))
-    except KeyboardInterrupt:
-        fail("interrupted", code=130)
+    return run_command(body)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,8 @@ import torch
 import yaml
 
 from common import (
-    HelpFormatter, Progress, atomic_path, fail, note_overwrite, plot_curve, positive_int, record_gif, write_csv)
+    HelpFormatter, Progress, atomic_path, note_overwrite, plot_curve, positive_int, record_gif, run_command,
+    write_csv)
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
 
 # The handout's targets: mean total reward over 100 consecutive evaluation episodes.
@@ -847,13 +848,11 @@ def run_training(args):
 
 def main(argv=None):
     args = parse_args(argv)
-    try:
+
+    def body():
         check_env_id(args.env)
         return run_evaluation(args) if args.eval else run_training(args)
-    except ValueError as exc:
-        fail(str(exc))
-    except KeyboardInterrupt:
-        fail("interrupted; nothing was saved for this run", code=130)
+    return run_command(body, interrupted="interrupted; nothing was saved for this run")
 
 
 if __name__ == "__main__":
