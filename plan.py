@@ -32,7 +32,7 @@ CANDIDATE_RUNS = {
     "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_c": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_d": ("LunarLander-v2", "100,108,2,3,5,6"), "ll_e": ("LunarLander-v2", "100,108,2,3,5,6"),
-    "ll_f": ("LunarLander-v2", "100,108,2,3,5,6"), "ll_g": ("LunarLander-v2", "100,108,2,3,5,6"),
+    "ll_f": ("LunarLander-v2", "100"),
     "re_a": ("Reacher-v4", "0-4"), "re_b": ("Reacher-v4", "1,4,5"),
 }
 # Section 2.7's sweeps, each as the values its command passes (yaml spelling): the one-factor

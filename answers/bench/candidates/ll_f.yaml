@@ -9,10 +9,10 @@ LunarLander-v2:
   clip_ratio: 0.2
   ent_coef: 0.005
   vf_coef: 0.5
-  update_epochs: 8
+  update_epochs: 4
   seed: 42
   anneal_lr: true
   obs_norm: true
-  eval_every: 8
-  stop_score: 220.0
+  eval_every: 4
+  stop_score: 230.0
   confirm_stop: true
