@@ -102,9 +102,18 @@ def _cell(text):
 
 def read_csv(path):
     """Read a CSV written by `write_csv`: cells come back with the type they were written with
-    (integers, floats, booleans; an empty cell is None)."""
+    (integers, floats, booleans; an empty cell is None). ValueError for a row with more or fewer
+    cells than the header, as a file cut short leaves its last row."""
     with open(path, newline="") as f:
-        return [{k: _cell(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        reader = csv.DictReader(f)
+        rows = []
+        for row in reader:
+            if None in row or None in row.values():  # DictReader's marks of extra and of missing cells
+                cells = sum(v is not None for k, v in row.items() if k is not None) + len(row.get(None, []))
+                raise ValueError(f"{path}: line {reader.line_num} has {cells} cells where the header has "
+                                 f"{len(reader.fieldnames)}")
+            rows.append({k: _cell(v) for k, v in row.items()})
+        return rows
 
 
 def value_label(value):

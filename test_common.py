@@ -2,6 +2,8 @@
 import io
 import subprocess
 
+import pytest
+
 from common import Progress, read_csv, tracked_by_git, write_csv
 
 
@@ -14,6 +16,14 @@ def test_csv_cells_come_back_with_their_written_types(tmp_path):
     expected = [{**r, "value": 0.25 if r["value"] == "0.25" else r["value"]} for r in rows]
     assert back == expected
     assert [type(v) for v in back[0].values()] == [int, float, int, bool, str, type(None)]
+
+
+@pytest.mark.parametrize("last_line, cells", [("1,2", 2), ("1,2,3,4", 4)])
+def test_a_row_with_other_than_the_headers_cells_is_a_value_error(tmp_path, last_line, cells):
+    path = tmp_path / "rows.csv"
+    path.write_text("seed,score,passed\n0,1.5,True\n" + last_line + "\n")
+    with pytest.raises(ValueError, match=f"line 3 has {cells} cells where the header has 3"):
+        read_csv(str(path))
 
 
 def test_tracked_by_git_names_only_existing_tracked_files(tmp_path):
