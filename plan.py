@@ -11,6 +11,7 @@ it without loading the trainers.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 PPO_ENVS = list(TARGETS)
 NPG_TARGET = 190
+NPG_HINT_ITERATIONS = 15  # the handout's hint: above NPG_TARGET "in about 15 steps"
 
 # Training seeds. The blocks were chosen on TUNING_SEEDS and 100-114 (tune.py and the sweeps use
 # the first three, TRIAL_SEEDS; the candidate runs of CANDIDATES used 0-9 and 100-114);

@@ -169,7 +169,7 @@ def first_above(rewards, target=TARGET):
     return next((t for t, r in enumerate(rewards) if r > target), None)
 
 
-def parse_args():
+def parse_args(argv=None):
     parser = argparse.ArgumentParser(
         description="Natural Policy Gradient with random Fourier features on CartPole-v0 "
                     "(handout Section 1). Without --eval or --seeds: trains, saves theta to "
@@ -198,7 +198,7 @@ def parse_args():
     parser.add_argument("--record", metavar="PATH",
                         help="with --eval: also save one whole episode of the policy as a GIF at "
                              "PATH, reset with --seed (default: no GIF)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     if args.record and not args.eval:
         parser.error("--record needs --eval")
     return args
