@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-import make_report
-from report import pdf
+from report import facts, pdf
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -16,13 +15,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 def test_gaussian_std_inverts_torch_entropy(stds):
     entropy = torch.distributions.Normal(torch.zeros(len(stds)), torch.tensor(stds)).entropy().sum().item()
     geometric_mean = float(np.exp(np.mean(np.log(stds))))
-    assert make_report.gaussian_std(entropy, len(stds)) == pytest.approx(geometric_mean, rel=1e-6)
+    assert facts.gaussian_std(entropy, len(stds)) == pytest.approx(geometric_mean, rel=1e-6)
 
 
 def test_sweep_values_sorted_numbers_and_first_seen_words():
     rows = [{"value": v} for v in [0.25, 0.5, 1.0, 0.25, 0.0]]
-    assert make_report.sweep_values(rows) == [0.0, 0.25, 0.5, 1.0]
-    assert make_report.sweep_values([{"value": "false"}, {"value": "true"}, {"value": "false"}]) == ["false", "true"]
+    assert facts.sweep_values(rows) == [0.0, 0.25, 0.5, 1.0]
+    assert facts.sweep_values([{"value": "false"}, {"value": "true"}, {"value": "false"}]) == ["false", "true"]
 
 
 def report_tables():
