@@ -1,14 +1,21 @@
-"""Tests of the report builder's own arithmetic (make_report.py, report/), against independent references."""
+"""Tests of the report builder (make_report.py, report/): its own arithmetic against independent
+references, the PDF's tables, prose that follows the logs, and one-line errors for missing logs."""
+import ast
+import csv
 import os
 import re
+import shutil
 
 import numpy as np
 import pytest
 import torch
 
-from report import facts, pdf
+import make_report
+import plan
+from report import facts, load, pdf, text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+LAYERS = ["load", "facts", "figures", "text", "pdf"]  # the order data flows through report/
 
 
 @pytest.mark.parametrize("stds", [[0.37, 0.37], [0.01, 0.2], [1.0, 3.0, 0.5]])
@@ -22,6 +29,28 @@ def test_sweep_values_sorted_numbers_and_first_seen_words():
     rows = [{"value": v} for v in [0.25, 0.5, 1.0, 0.25, 0.0]]
     assert facts.sweep_values(rows) == [0.0, 0.25, 0.5, 1.0]
     assert facts.sweep_values([{"value": "false"}, {"value": "true"}, {"value": "false"}]) == ["false", "true"]
+
+
+def test_the_block_the_sweeps_ran_is_read_off_their_trials():
+    # Each sweep's trials hold the block but for the swept value; the other sweep holds that one.
+    block = {"epochs": 80, "ent_coef": 0.0, "vf_coef": 0.5, "hidden_sizes": [128, 128]}
+    record = ([{"source": "given", "config": {"epochs": 10}}]
+              + [{"source": "sweep ent_coef", "config": {**block, "ent_coef": v}} for v in (0.001, 0.01)]
+              + [{"source": "sweep vf_coef", "config": {**block, "vf_coef": v}} for v in (0, 1.0)])
+    assert facts.sweep_block(record, {"epochs": 150, "seed": 1}) == block
+    assert facts.sweep_block(record[:1], {"epochs": 150, "seed": 1}) == {"epochs": 150}
+
+
+def test_the_largest_one_value_gain_pairs_trials_on_the_same_seeds_only():
+    trial = lambda number, scores, **config: {"trial": number, "scores": scores, "config": {"lr": 1e-3, **config}}
+    record = [trial(0, [1.0, 2.0], gamma=0.99), trial(1, [3.0, 4.0], gamma=0.95),
+              trial(2, [9.0], gamma=0.95, lr=1e-2),  # one seed: no partner on the same seeds
+              trial(3, [0.0, 0.0], gamma=0.95, vf_coef=0),  # the untrained critic is no tuning
+              trial(4, [5.0, 5.0], gamma=0.9, lr=1e-4)]  # two values apart from every other
+    gain = facts.one_value_gain(record, {"vf_coef": 0.5})
+    assert (gain["param"], gain["worse"]["trial"], gain["better"]["trial"]) == ("gamma", 0, 1)
+    assert gain["gain"] == pytest.approx(2.0) and (gain["worse"]["value"], gain["better"]["value"]) == (0.99, 0.95)
+    assert facts.one_value_gain(record[2:], {"vf_coef": 0.5}) is None
 
 
 def report_tables():
@@ -78,3 +107,180 @@ def test_a_narrow_table_keeps_the_largest_size_and_one_line_cells():
         document.set_font("dejavu", size=size)
         assert len(document.multi_cell(w=width, text=cell, padding=pdf.CELL_PADDING, dry_run=True,
                                        output="LINES")) == 1
+
+
+# --- The layers ------------------------------------------------------------------------------
+
+def module_tree(name):
+    with open(os.path.join(HERE, "report", f"{name}.py")) as f:
+        return ast.parse(f.read())
+
+
+def test_each_layer_imports_only_the_layers_above_it():
+    for i, name in enumerate(LAYERS):
+        imported = set()
+        for node in ast.walk(module_tree(name)):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "report":
+                imported |= {node.module.split(".")[1]} if "." in node.module else {a.name for a in node.names}
+            elif isinstance(node, ast.Import):
+                imported |= {a.name.split(".")[1] for a in node.names if a.name.startswith("report.")}
+        assert imported <= set(LAYERS[:i]), (name, imported)
+
+
+def prose_strings(tree):
+    """(line, text) of the string pieces of a module that can end up in the report: every string
+    literal and literal part of an f-string, but not docstrings, format specs ({x:.2f}) or the
+    SECTIONS table of the handout's section numbers."""
+    skip = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef)) and ast.get_docstring(node, clean=False):
+            skip.add(id(node.body[0].value))
+        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
+            skip |= {id(n) for n in ast.walk(node.format_spec)}
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "SECTIONS" for t in node.targets):
+            skip |= {id(n) for n in ast.walk(node.value)}
+    return [(node.lineno, node.value) for node in ast.walk(tree)
+            if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in skip]
+
+
+def test_no_sentence_template_of_the_text_layer_holds_a_number():
+    # Env ids name envs and carry a version digit; every other digit of the report comes from the facts.
+    found = [(line, value) for line, value in prose_strings(module_tree("text"))
+             if value not in plan.PPO_ENVS and re.search(r"\d", value)]
+    assert found == []
+
+
+def test_the_digit_scan_finds_a_number_typed_into_an_f_string():
+    tree = ast.parse('def f(x):\n    """Docstring 42."""\n    return f"ran {x:.2f} on 16 envs"\n')
+    assert [value for _, value in prose_strings(tree) if re.search(r"\d", value)] == [" on 16 envs"]
+
+
+# --- The report follows its logs ---------------------------------------------------------------
+
+LOGS = ["hyperparameters.yaml", "README.md", load.NPG_CURVE, load.NPG_SEEDS,
+        *[load.METRICS.format(env=env) for env in plan.PPO_ENVS]]
+LOG_FOLDERS = ["answers/bench", "answers/sweeps"]
+
+
+@pytest.fixture
+def logs_copy(tmp_path):
+    """A copy of the committed logs in tmp_path, for a test to change."""
+    for path in LOGS:
+        os.makedirs(tmp_path / os.path.dirname(path), exist_ok=True)
+        shutil.copy(os.path.join(HERE, path), tmp_path / path)
+    for folder in LOG_FOLDERS:
+        shutil.copytree(os.path.join(HERE, folder), tmp_path / folder)
+    return tmp_path
+
+
+def built(root):
+    """(the report's markdown, the README's results table) from the logs under root."""
+    found = facts.compute(load.read_logs(str(root)))
+    return text.markdown(found), text.results_table(found)
+
+
+def csv_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def write_rows(path, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
+    env = "LunarLander-v2"
+    before, before_table = built(logs_copy)
+    # The validation seed with the lowest score drops below the target.
+    path = logs_copy / plan.VALIDATION_CSV.format(env=env)
+    rows = csv_rows(path)
+    worst = min(rows, key=lambda r: float(r["score"]))
+    old_mean, old_min = np.mean([float(r["score"]) for r in rows]), float(worst["score"])
+    worst.update(score="150.5", passed="False")
+    write_rows(path, rows)
+    new_mean = np.mean([float(r["score"]) for r in rows])
+    # And the block's gamma changes: no candidate run has the new block.
+    config = logs_copy / "hyperparameters.yaml"
+    yaml_text = config.read_text()
+    assert len(re.findall(r"^  gamma: 0\.999 ", yaml_text, flags=re.M)) == 1
+    config.write_text(re.sub(r"^  gamma: 0\.999 ", "  gamma: 0.99  ", yaml_text, flags=re.M))
+    after, after_table = built(logs_copy)
+
+    seeds = len(rows)
+    old_summary = f"{seeds} of {seeds} seeds reach 200; mean score {old_mean:.2f}, min {old_min:.2f}"
+    new_summary = f"{seeds - 1} of {seeds} seeds reach 200; mean score {new_mean:.2f}, min 150.50"
+    assert old_summary in before and old_summary not in after and new_summary in after
+    assert f"| {worst['seed']} | 150.50 +- " in after
+    old_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {old_mean:.2f}, {old_min:.2f} | {seeds}/{seeds} |"
+    new_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {new_mean:.2f}, 150.50 | {seeds - 1}/{seeds} |"
+    assert old_row in before_table and new_row in after_table and old_row not in after_table
+    # The block's gamma, in the block shown, in what it changed since the sweeps and since its first
+    # version, and in the reading of its sample efficiency; the sweeps' readings keep their block's.
+    assert "gamma: 0.99," in after and "gamma: 0.999," not in after.split("### Reacher-v4")[0].split(f"### {env}")[1]
+    assert "LunarLander's block has gamma 0.99 instead of 0.999" in after
+    assert "gained confirm_stop, a 400-epoch budget and gamma 0.99" in after
+    assert "with gamma 0.999 the credit for a landing" in before and "with gamma 0.99 the credit" in after
+    assert "its returns run over up to 1000 steps at gamma 0.999" in after
+    # The in-sample runs were of the old block: the report says they are not measured yet.
+    assert f"candidates/ll_c.csv" in before and "candidates/ll_c.csv" not in after
+    assert f"**Not yet measured:** the {env} benchmark on the tuning seeds" in after
+
+
+def test_no_npg_seed_above_the_target_is_said_so(logs_copy):
+    path = logs_copy / load.NPG_SEEDS
+    rows = csv_rows(path)
+    for row in rows:
+        row["mean_reward"] = str(min(float(row["mean_reward"]), plan.NPG_TARGET - 10))
+    write_rows(path, rows)
+    markdown, _ = built(logs_copy)
+    seeds = len({row["seed"] for row in rows})
+    assert f"Over the {seeds} seeds, 0 exceed {plan.NPG_TARGET}; the final rewards range" in markdown
+    assert f"above {plan.NPG_TARGET} in about {plan.NPG_HINT_ITERATIONS} steps, does not hold" in markdown
+
+
+def drop_file(root, path):
+    os.remove(root / path)
+
+
+def drop_seed(root, path, seed):
+    write_rows(root / path, [row for row in csv_rows(root / path) if row["seed"] != str(seed)])
+
+
+def cut_short(root, path):
+    data = (root / path).read_text()
+    (root / path).write_text(data[:data.rstrip("\n").rfind(",")])
+
+
+def drop_run(root, path, value, seed):
+    write_rows(root / path, [r for r in csv_rows(root / path) if (r["value"], r["seed"]) != (value, str(seed))])
+
+
+VALIDATION = plan.VALIDATION_CSV.format(env="LunarLander-v2")
+BENCH = "python bench_ppo.py --env LunarLander-v2 --seeds 2000-2019 --csv " + VALIDATION
+SWEEP = "answers/sweeps/Reacher-v4__vf_coef.csv"
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda root: drop_file(root, VALIDATION), f"{VALIDATION} is missing; run `{BENCH}`"),
+    (lambda root: drop_seed(root, VALIDATION, 2005), f"{VALIDATION} lacks seed 2005 (of 2000-2019); run `{BENCH}`"),
+    (lambda root: cut_short(root, VALIDATION),
+     f"{VALIDATION} is partial (line 21 has 11 cells where the header has 12)"),
+    (lambda root: drop_run(root, SWEEP, "0.5", 1),
+     f"{SWEEP} lacks the run vf_coef=0.5 seed 1; "
+     f"run `python {plan.sweep_command('Reacher-v4', 'vf_coef', plan.ONE_FACTOR_SWEEPS['vf_coef'])}`"),
+    (lambda root: drop_file(root, load.METRICS.format(env="Reacher-v4")),
+     "learned_policy/Reacher-v4/metrics.csv is missing; run `python ppo.py --env Reacher-v4`"),
+    (lambda root: drop_seed(root, load.NPG_SEEDS, 7), "answers/npg_seeds.csv lacks seed 7 (of 0-19); run "
+                                                     "`python train_npg.py --seeds 0-19`"),
+    (lambda root: drop_file(root, load.EARLIER_CSV.format(env="CartPole-v0")),
+     "answers/bench/earlier_block/CartPole-v0.csv is missing; restore it with `git checkout -- "),
+])
+def test_a_missing_or_partial_log_is_one_line_naming_its_command(logs_copy, capsys, damage, message):
+    damage(logs_copy)
+    assert make_report.main([], root=str(logs_copy)) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"make_report: {message}"), err
