@@ -38,9 +38,9 @@ LunarLander-v2:
   seed: 42
   anneal_lr: true        # the given block's value; not varied alone
   obs_norm: true         # rolling mean at 200 after 262k steps instead of 340k (sweep, seeds 0-2)
-  eval_every: 4
+  eval_every: 8          # 1.07M evaluation steps over the tuning seeds against 1.73M at 4, the same scores (ll_d, ll_c)
   stop_score: 230.0      # 220 returned a policy scoring 214.29 on fresh episodes (ll_a, seed 2)
-  confirm_stop: true     # without it the first block returned 212.20 on validation seed 1003; ll_c: 227-248
+  confirm_stop: true     # without it the first block returned 212.20 on validation seed 1003; ll_c: 225-241
 
 Reacher-v4:
   epochs: 150            # budget (1.2M steps)

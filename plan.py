@@ -17,9 +17,10 @@ NPG_HINT_ITERATIONS = 15  # the handout's hint: above NPG_TARGET "in about 15 st
 # the first three, TRIAL_SEEDS; the candidate runs of CANDIDATES used 0-9 and 100-114);
 # VALIDATION_SEEDS were fixed before any run on them and measure a final block only.
 # LunarLander's first final block failed on seed 1000 of 1000-1019; its block then changed, so its
-# validation moved to a range fixed before the new block ran on it.
+# validation moved to 2000-2019, a range fixed before the new block ran on it. Its block changed
+# again (eval_every 8, for speed), and its validation moved again, to 3000-3019, fixed the same way.
 TUNING_SEEDS = "0-9"
-VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "2000-2019", "Reacher-v4": "1000-1019"}
+VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "3000-3019", "Reacher-v4": "1000-1019"}
 TRIAL_SEEDS = "0-2"
 NPG_SEEDS = "0-19"
 
