@@ -368,12 +368,12 @@ def train(
     Without evaluation (eval_every=0, the handout's loop) the last policy is returned. With it,
     the returned policy is the best one an evaluation scored, and training stops early once one
     reaches stop_score, so a returned policy has passed on episodes nobody trained on:
-      eval_every     iterations between evaluations, which start once the rolling mean of the
-                     training episodes reaches eval_from; the last iteration is always
-                     evaluated (0: never evaluate)
+      eval_every     evaluate at every eval_every-th iteration whose rolling mean of the
+                     training episodes is at or above eval_from, and at the last iteration
+                     (0: never evaluate)
       eval_episodes  episodes per evaluation, each freshly seeded from `seed` and run to its
                      end with the stochastic policy, as `val` runs them
-      eval_from      rolling training mean from which to evaluate (None: the handout's target)
+      eval_from      rolling training mean at or above which iterations are evaluated (None: the target)
       stop_score     stop at the first evaluation whose mean reaches it (None: run all epochs)
       confirm_stop   before stopping, evaluate again on as many fresh episodes, and stop only
                      if the mean over both still reaches stop_score
@@ -706,7 +706,7 @@ HYPERPARAMETERS = {
     "eval_every": (int, "iterations between evaluations on fresh episodes, once the training mean "
                         "reaches the handout's target (0: never; the best evaluated policy is returned)"),
     "eval_episodes": (int, "episodes per evaluation during training"),
-    "eval_from": (_optional_float, "rolling training mean from which evaluations start (none: the target)"),
+    "eval_from": (_optional_float, "rolling training mean at or above which an iteration is evaluated (none: the target)"),
     "stop_score": (_optional_float, "stop training at the first evaluation reaching this mean (or none)"),
     "confirm_stop": (_bool, "before stopping, evaluate on as many fresh episodes again; stop if both together "
                             "still reach stop_score (true/false)"),

@@ -38,8 +38,8 @@ def cores():
 class Runner:
     """Runs numbered commands, printing each line of their output behind its number."""
 
-    def __init__(self, total, prefix):
-        self.total, self.prefix, self.number = total, prefix, 0
+    def __init__(self, total):
+        self.total, self.number, self.prefixed = total, 0, False
         self.lock, self.failed = threading.Lock(), None
 
     def say(self, text):
@@ -58,7 +58,7 @@ class Runner:
             process = subprocess.Popen([sys.executable] + command.split(), stdout=subprocess.PIPE,
                                        stderr=subprocess.STDOUT, text=True, bufsize=1)
             for line in process.stdout:
-                self.say(f"{self.prefix(number)}{line.rstrip()}")
+                self.say(f"  [{number}] {line.rstrip()}" if self.prefixed else line.rstrip())
             if process.wait() != 0:
                 with self.lock:
                     self.failed = self.failed or (command, process.returncode)
@@ -79,9 +79,10 @@ def main(argv=None):
         parser.error(f"--jobs must be >= 1, got {args.jobs}")
     planned = stages(args.only or DEFAULT_PARTS)
     total = sum(len(chain) for stage in planned for chain in stage)
-    runner = Runner(total, prefix=lambda number: f"  [{number}] " if args.jobs > 1 else "")
+    runner = Runner(total)
     start = time.perf_counter()
     for stage in planned:
+        runner.prefixed = args.jobs > 1 and len(stage) > 1  # lines of commands running side by side
         with ThreadPoolExecutor(max_workers=min(args.jobs, len(stage))) as pool:
             list(pool.map(runner.run_chain, stage))
         if runner.failed:

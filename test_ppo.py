@@ -487,6 +487,17 @@ def test_confirm_stop_stops_only_when_fresh_episodes_agree(monkeypatch):
     assert len(evaluator.states) == 4
 
 
+def test_only_iterations_with_a_rolling_mean_at_eval_from_and_the_last_are_evaluated(monkeypatch):
+    means = iter([0.0, 10.0, 0.0, 10.0, 0.0])
+    monkeypatch.setattr(ppo.EpisodeTracker, "mean_return", lambda self: next(means))
+    evaluator = ScriptedEvaluator([1.0, 2.0, 3.0])
+    monkeypatch.setattr(ppo, "Evaluator", lambda env_id, episodes, seed: evaluator)
+    policy = ppo.train(env_id="CartPole-v0", epochs=5, num_envs=2, num_steps=16, minibatch_size=32,
+                       eval_every=1, eval_from=5.0, seed=0, save_dir=None, progress=False)
+    evaluated = [m["iteration"] for m in policy.history if not np.isnan(m["eval_score"])]
+    assert evaluated == [2, 4, 5]
+
+
 def test_evaluation_leaves_the_training_streams_and_mode_alone():
     policy = ppo.make_policy(gym.make("CartPole-v0"))
     policy.train()
