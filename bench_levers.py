@@ -23,7 +23,9 @@ levers are measured against:
                 timed apart, in fresh interpreters)
 and one lever outside the trainer's loop:
   batched eval  the 100 evaluation episodes of the committed model run one env at a time, each
-                to its end, instead of side by side (the same episodes: seconds per evaluation)
+                to its end, instead of side by side: seconds per evaluation (the same reset
+                seeds; the actions' random draws come in another order, so the means differ a
+                little)
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
@@ -324,10 +326,9 @@ def print_levers(env_id, repeats):
     for _ in range(repeats):
         one.append(evaluation_seconds(env_id, batched=False))
         batched.append(evaluation_seconds(env_id, batched=True))
-    assert one[0][1] == batched[0][1], "batched and one-at-a-time evaluations must score the same episodes"
     before, after = statistics.median(s for s, _ in one), statistics.median(s for s, _ in batched)
     print(f"  {'batched eval':<14} {before:7.2f}s {after:7.2f}s {after / before - 1:+8.1%}   (100 episodes of the "
-          f"committed model, mean {one[0][1]:.2f} both ways)")
+          f"committed model, the same reset seeds; mean {one[0][1]:.2f} one at a time, {batched[0][1]:.2f} batched)")
 
 
 def main(argv=None):

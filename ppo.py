@@ -519,8 +519,9 @@ Episodes = collections.namedtuple("Episodes", "totals lengths timed_out last_rew
 def run_episodes(model, envs, seeds):
     """Run one episode per env, each reset with its seed and stepped to its end, all together.
 
-    The episodes are exactly those of stepping each env alone (every env gets its own seed and
-    its own action from the policy); batching only shares the policy's forward pass.
+    Each env is reset with its own seed and steps on its own actions from the policy, as if run
+    alone; batching shares the policy's forward pass, so the actions' random draws come from
+    torch's generator in another order than one env at a time would take them.
     Returns Episodes, arrays of len(seeds): each episode's total reward, its length, whether it
     ended by the time limit rather than by termination, and its last reward (LunarLander's
     tells a landing at rest, +100, from a crash, -100).
