@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import torch
 
+from common import parse_seeds
 import make_report
 import plan
 from report import facts, load, pdf, text
@@ -221,7 +222,9 @@ def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
     # version, and in the reading of its sample efficiency; the sweeps' readings keep their block's.
     assert "gamma: 0.99," in after and "gamma: 0.999," not in after.split("### Reacher-v4")[0].split(f"### {env}")[1]
     assert "LunarLander's block has gamma 0.99 instead of 0.999" in after
-    assert "gained confirm_stop, a 400-epoch budget and gamma 0.99" in after
+    gained = r"The block then gained (.*?), chosen on tuning seeds"
+    assert "gamma" not in re.search(gained, before).group(1)
+    assert "gamma 0.99" in re.search(gained, after).group(1)
     assert "with gamma 0.999 the credit for a landing" in before and "with gamma 0.99 the credit" in after
     assert "its returns run over up to 1000 steps at gamma 0.999" in after
     # The in-sample runs were of the old block: the report says they are not measured yet.
@@ -259,13 +262,15 @@ def drop_run(root, path, value, seed):
 
 
 VALIDATION = plan.VALIDATION_CSV.format(env="LunarLander-v2")
-BENCH = "python bench_ppo.py --env LunarLander-v2 --seeds 2000-2019 --csv " + VALIDATION
+BENCH = "python " + plan.bench_command("LunarLander-v2")
+RANGE = plan.VALIDATION_SEEDS["LunarLander-v2"]
+SEED = parse_seeds(RANGE)[5]
 SWEEP = "answers/sweeps/Reacher-v4__vf_coef.csv"
 
 
 @pytest.mark.parametrize("damage, message", [
     (lambda root: drop_file(root, VALIDATION), f"{VALIDATION} is missing; run `{BENCH}`"),
-    (lambda root: drop_seed(root, VALIDATION, 2005), f"{VALIDATION} lacks seed 2005 (of 2000-2019); run `{BENCH}`"),
+    (lambda root: drop_seed(root, VALIDATION, SEED), f"{VALIDATION} lacks seed {SEED} (of {RANGE}); run `{BENCH}`"),
     (lambda root: cut_short(root, VALIDATION),
      f"{VALIDATION} is partial (line 21 has 11 cells where the header has 12)"),
     (lambda root: drop_run(root, SWEEP, "0.5", 1),
