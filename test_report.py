@@ -228,7 +228,9 @@ def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
     assert "with gamma 0.999 the credit for a landing" in before and "with gamma 0.99 the credit" in after
     assert "its returns run over up to 1000 steps at gamma 0.999" in after
     # The in-sample runs were of the old block: the report says they are not measured yet.
-    assert f"candidates/ll_c.csv" in before and "candidates/ll_c.csv" not in after
+    in_sample = [name for name, (run_env, _) in plan.CANDIDATE_RUNS.items()
+                 if run_env == env and f"candidates/{name}.csv" in before]
+    assert in_sample and not any(f"candidates/{name}.csv" in after for name in in_sample)
     assert f"**Not yet measured:** the {env} benchmark on the tuning seeds" in after
 
 
