@@ -170,14 +170,20 @@ def test_quick_check_of_head_passes(head_zip):
     assert "  SKIP  " in row(output, "LunarLander-v2 training")
 
 
+def one_check(zip_path, folder, title):
+    """(passed, figure) of the check `title` alone, run on the unpacked zip as --check runs it (the
+    whole table's command line is test_quick_check_of_head_passes's)."""
+    zipfile.ZipFile(zip_path).extractall(folder)
+    _, args, judge = next(step for step in make_submit.check_plan(quick=True) if step[0] == title)
+    figures, reason = make_submit.run_check(str(folder), args)
+    return (False, reason) if figures is None else judge(figures)
+
+
 @pytest.mark.slow
 def test_check_fails_a_zip_without_a_helper_module(head_zip, tmp_path):
     broken = copy_zip(head_zip[0], tmp_path / "broken.zip", drop="common.py")
-    code, output = run("--check", str(broken), "--quick")
-    assert code == 1
-    line = row(output, "imports")
-    assert "  FAIL  " in line and "No module named 'common'" in line
-    assert "Traceback" not in output
+    passed, figure = one_check(broken, tmp_path / "unpacked", "imports")
+    assert not passed and "No module named 'common'" in figure and "Traceback" not in figure
 
 
 def test_contents_check_names_a_listed_file_the_zip_lacks():
@@ -196,11 +202,9 @@ def test_check_fails_a_yaml_block_with_a_bad_key(head_zip, tmp_path):
         return yaml.safe_dump(config).encode()
 
     broken = copy_zip(head_zip[0], tmp_path / "broken.zip", edit=("hyperparameters.yaml", add_key))
-    code, output = run("--check", str(broken), "--quick")
-    assert code == 1
-    line = row(output, "yaml blocks")
-    assert "  FAIL  " in line and "LunarLander-v2: got an unexpected keyword argument 'learning_rate'" in line
-    assert "Traceback" not in output
+    passed, figure = one_check(broken, tmp_path / "unpacked", "yaml blocks")
+    assert not passed and "LunarLander-v2: got an unexpected keyword argument 'learning_rate'" in figure
+    assert "Traceback" not in figure
 
 
 @pytest.mark.slow
