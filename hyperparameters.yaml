@@ -4,8 +4,10 @@
 # stopping at the first evaluation that reaches stop_score: `epochs` is a budget, not the run.
 # The candidate runs behind each choice are in answers/bench/candidates/ (bench_ppo.py with the
 # yaml file beside each CSV); they used tuning seeds 0-9 and 100-114, never the validation seeds.
+# cp_a, cp_b, ll_a, ll_b and re_a ran on the trainer of commit 7c30658; the others on today's, whose
+# Adam works on one flat tensor: the same formulas, another rounding, so each seed's run differs.
 CartPole-v0:
-  epochs: 150            # budget (154k steps); candidates stopped after a median of 61k (cp_c)
+  epochs: 150            # budget (154k steps); candidates stopped after a median of 51k (cp_c)
   num_envs: 16           # 16 x 64 steps: 4.1 s median against 7.0 s for 8 x 128, 8/10 and 9/10 seeds >= 195 (record trials 2, 0)
   gamma: 0.995           # 0.995 with gae_lambda 0.98 (and 80 epochs): 9/10 seeds; 0.99 with 0.95 (60 epochs): 8/10 (trials 24, 2)
   gae_lambda: 0.98       # see gamma
