@@ -222,7 +222,7 @@ def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
     # version, and in the reading of its sample efficiency; the sweeps' readings keep their block's.
     assert "gamma: 0.99," in after and "gamma: 0.999," not in after.split("### Reacher-v4")[0].split(f"### {env}")[1]
     assert "LunarLander's block has gamma 0.99 instead of 0.999" in after
-    gained = r"The block then gained (.*?), chosen on tuning seeds"
+    gained = r"The block has since gained (.*?), chosen on tuning seeds"
     assert "gamma" not in re.search(gained, before).group(1)
     assert "gamma 0.99" in re.search(gained, after).group(1)
     assert "with gamma 0.999 the credit for a landing" in before and "with gamma 0.99 the credit" in after

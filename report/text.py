@@ -156,12 +156,12 @@ def gained(changes):
 def first_block_paragraph(env, first, validation_seeds):
     rows = first["rows"]
     why = "" if first["failed"] is None else f", because seed {first['failed']} failed"
-    moved = (f"its validation moved to seeds {validation_seeds}, fixed before it ran on them" if first["moved"]
-             else "it ran again on the same seeds")
+    moved = (f"its validation has moved to seeds {validation_seeds}, each range fixed before a block ran on it "
+             "(the README's Benchmarks section lists the moves)" if first["moved"] else "it ran again on the same seeds")
     return (f"Before this block, a first final block ({stop_rule(first['was'])}) ran on validation seeds "
             f"{first['seeds']} and was stopped after {len(rows)} seeds{why}: "
             + ", ".join(f"seed {seed} {score:.2f} +- {std:.2f} in {t:.1f} s" for seed, t, score, std in rows)
-            + f" (`{first['log']}`). The block then gained {gained(first['gained'])}, chosen on tuning seeds, and "
+            + f" (`{first['log']}`). The block has since gained {gained(first['gained'])}, chosen on tuning seeds, and "
             f"{moved}.")
 
 
