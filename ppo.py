@@ -704,8 +704,8 @@ HYPERPARAMETERS = {
     "reward_scale": (_bool, "scale rewards by the running std of the return (true/false)"),
     "init_log_std": (float, "initial log-std of a Gaussian policy"),
     "target_kl": (_optional_float, "early-stop an iteration's epochs above this approx-KL (or none)"),
-    "eval_every": (int, "iterations between evaluations on fresh episodes, once the training mean "
-                        "reaches the handout's target (0: never; the best evaluated policy is returned)"),
+    "eval_every": (int, "evaluate on fresh episodes every this many iterations while the rolling training "
+                        "mean is at eval_from, and at the last (0: never; the best evaluated policy is returned)"),
     "eval_episodes": (int, "episodes per evaluation during training"),
     "eval_from": (_optional_float, "rolling training mean at or above which an iteration is evaluated (none: the target)"),
     "stop_score": (_optional_float, "stop training at the first evaluation reaching this mean (or none)"),

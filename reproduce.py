@@ -83,8 +83,12 @@ def main(argv=None):
     start = time.perf_counter()
     for stage in planned:
         runner.prefixed = args.jobs > 1 and len(stage) > 1  # lines of commands running side by side
-        with ThreadPoolExecutor(max_workers=min(args.jobs, len(stage))) as pool:
-            list(pool.map(runner.run_chain, stage))
+        try:
+            with ThreadPoolExecutor(max_workers=min(args.jobs, len(stage))) as pool:
+                list(pool.map(runner.run_chain, stage))
+        except KeyboardInterrupt:  # Ctrl-C reached the running commands too, which stop on it
+            print("reproduce: interrupted; the steps that finished have written their files", file=sys.stderr)
+            return 130
         if runner.failed:
             command, code = runner.failed
             print(f"reproduce: `python {command}` failed (exit {code}); stopped", file=sys.stderr)

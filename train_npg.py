@@ -25,6 +25,7 @@ if __name__ == "__main__":
 import cpu_pin  # noqa: F401,E402  (first: pins the CPU code paths before numpy and torch load)
 import argparse  # noqa: E402
 import statistics  # noqa: E402
+import sys  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
@@ -32,7 +33,7 @@ import numpy as np  # noqa: E402
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
     HelpFormatter, Progress, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve,
-    positive_float, positive_int, record_gif, seed_list, write_csv)
+    positive_float, positive_int, record_gif, run_command, seed_list, write_csv)
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
@@ -276,13 +277,17 @@ def run_eval(args):
 
 def main():
     args = parse_args()
-    if args.eval:
-        run_eval(args)
-    elif args.seeds:
-        run_seeds(args)
-    else:
-        run_training(args)
+
+    def body():
+        if args.eval:
+            run_eval(args)
+        elif args.seeds:
+            run_seeds(args)
+        else:
+            run_training(args)
+        return 0
+    return run_command(body, interrupted="interrupted; a run stopped part-way saved nothing")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
