@@ -44,7 +44,7 @@ import torch
 import models
 import ppo
 from common import HelpFormatter, positive_int
-from experiments import HERE, block_config
+from experiments import HERE, TRAIN_DEFAULTS, block_config
 from plan import TARGETS
 
 LOOPS = 7  # timed loops per figure of the breakdown
@@ -65,15 +65,20 @@ def median_us(fn, calls):
 
 # --- part 1: the breakdown -------------------------------------------------------------------
 
+def full_block(env_id):
+    """env_id's block with ppo.train's defaults for what it leaves out."""
+    return {**TRAIN_DEFAULTS, **block_config(env_id)}
+
+
 def breakdown(env_id):
     """{name: microseconds} of one collection step and one gradient step of env_id's block."""
-    config = block_config(env_id)
+    config = full_block(env_id)
     torch.set_num_threads(1)  # as ppo.train runs
     torch.manual_seed(0)
-    num_envs, minibatch = config.get("num_envs", 4), config.get("minibatch_size", 32)
+    num_envs, minibatch = config["num_envs"], config["minibatch_size"]
     envs = gym.vector.SyncVectorEnv([ppo.make_env(env_id) for _ in range(num_envs)])
-    policy = ppo.make_policy(envs, tuple(config.get("hidden_sizes", (64, 64))), config.get("obs_norm", False),
-                             config.get("init_log_std", 0.0))
+    policy = ppo.make_policy(envs, tuple(config["hidden_sizes"]), config["obs_norm"],
+                             config["init_log_std"])
     optimizer = ppo.Adam(policy.parameters(), lr=1e-3, eps=1e-5)
     discrete = isinstance(envs.single_action_space, gym.spaces.Discrete)
     obs_shape, act_shape = envs.single_observation_space.shape, envs.single_action_space.shape
@@ -97,7 +102,7 @@ def breakdown(env_id):
     for _ in range(LOOPS):
         env_seconds[0] = 0.0
         start = time.perf_counter()
-        next_obs = ppo.collect_rollout(policy, envs, next_obs, buffer, episodes, config.get("gamma", 0.99))
+        next_obs = ppo.collect_rollout(policy, envs, next_obs, buffer, episodes, config["gamma"])
         rollouts.append(((time.perf_counter() - start) / 64 * 1e6, env_seconds[0] / 64 * 1e6))
     envs.step = step
     costs["collection step"] = statistics.median(r[0] for r in rollouts)
@@ -116,7 +121,7 @@ def breakdown(env_id):
         - costs["  buffer stores"])
 
     # Update: one minibatch of the block's size from a batch of random states.
-    batch_size = config.get("num_steps", 128) * num_envs
+    batch_size = config["num_steps"] * num_envs
     batch = {"states": torch.randn((batch_size,) + obs_shape),
              "actions": (torch.randint(0, envs.single_action_space.n, (batch_size,)) if discrete
                          else torch.randn((batch_size,) + act_shape)),
@@ -124,7 +129,7 @@ def breakdown(env_id):
              "returns": torch.randn(batch_size)}
     idx = torch.randperm(batch_size)[:minibatch]
     mb = {name: tensor[idx] for name, tensor in batch.items()}
-    args = (config.get("clip_ratio", 0.2), config.get("ent_coef", 0.01), config.get("vf_coef", 0.5))
+    args = (config["clip_ratio"], config["ent_coef"], config["vf_coef"])
 
     def loss():
         return ppo.ppo_loss_terms(policy, mb["states"], mb["actions"], mb["advantages"], mb["logprobs"],
@@ -167,20 +172,20 @@ BREAKDOWN_CHILD = "import bench_levers, json; print(json.dumps(bench_levers.brea
 
 def print_breakdown(env_id):
     import json
-    config = block_config(env_id)
+    config = full_block(env_id)
     pinned = breakdown(env_id)
     child_env = {**{k: v for k, v in os.environ.items() if k not in cpu_pin.PINS}, "CPU_PIN": "off"}
     out = subprocess.run([sys.executable, "-c", BREAKDOWN_CHILD.format(env=env_id)], env=child_env, cwd=HERE,
                          capture_output=True, text=True, check=True).stdout
     unpinned = json.loads(out.strip().splitlines()[-1])
-    print(f"part 1: {env_id} block, {config.get('num_envs')} envs, minibatch {config.get('minibatch_size')}: "
+    print(f"part 1: {env_id} block, {config['num_envs']} envs, minibatch {config['minibatch_size']}: "
           f"microseconds, median of {LOOPS} loops")
     print(f"  {'':<66} {'pinned':>8} {'unpinned':>9}")
     for name, value in pinned.items():
         print(f"  {name:<66} {value:8.0f} {unpinned[name]:9.0f}")
-    steps = config.get("num_steps", 128)
-    batch = steps * config.get("num_envs", 4)
-    updates = config.get("update_epochs", 3) * -(-batch // config.get("minibatch_size", 32))
+    steps = config["num_steps"]
+    batch = steps * config["num_envs"]
+    updates = config["update_epochs"] * -(-batch // config["minibatch_size"])
     for label, costs in (("pinned", pinned), ("unpinned", unpinned)):
         collect = costs["collection step"] * steps / 1e6
         simulator = costs["  envs.step (the simulator)"] * steps / 1e6
