@@ -269,7 +269,7 @@ def read_logs(root):
         earlier=earlier, first_blocks={env: read_first_block(root, path) for env, path in FIRST_BLOCK_LOGS.items()},
         sweeps=read_sweeps(root), metrics=metrics, npg_curve=npg_curve, npg_seeds=npg_seeds,
         spaces={env: env_space(env) for env in ENVS},
-        train_defaults={name: p.default for name, p in inspect.signature(ppo.train).parameters.items()},
+        train_defaults=dict(experiments.TRAIN_DEFAULTS),
         npg_defaults=npg_defaults,
         eval_episodes=inspect.signature(experiments.run_seed).parameters["num_ep"].default,
         window=ppo.EpisodeTracker(1).recent.maxlen)
