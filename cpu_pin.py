@@ -19,7 +19,7 @@ Outside settings of these variables are overridden: that is the point. The pins 
 CPU with AVX2 and FMA (every x86-64 CPU since 2013-2015); elsewhere nothing is pinned and a
 one-line warning says results may differ by machine. `CPU_PIN=off` turns the pins off, and
 `CPU_PIN=ATEN_CPU_CAPABILITY,MKL_CBWR` keeps only the named ones (for measuring what each
-costs: `python bench_pins.py`).
+costs: `python -m tools.bench_pins`).
 
 A process that imported numpy or torch before this module keeps the kernels they already chose;
 the module then warns, once, if those differ from the pinned ones.

@@ -20,7 +20,7 @@ import ppo
 import train_npg
 from common import read_csv, write_csv
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.abspath(__file__))  # the project's folder
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
 # Columns of the training log that measure the machine, not the run: left out of fingerprints.
 TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")
@@ -112,7 +112,7 @@ def summarize(runs):
     }
 
 
-SWEEP_DIR = os.path.join(HERE, "answers", "sweeps")
+SWEEP_DIR = os.path.join(ROOT, "answers", "sweeps")
 
 
 def sweep_files(env_id, param, folder=SWEEP_DIR):
@@ -199,7 +199,7 @@ def fingerprints_in_subprocess(settings, cpu_pin_setting=None, ppo_iterations=4,
         env["CPU_PIN"] = cpu_pin_setting
     code = (f"import experiments as e; print(e.ppo_fingerprint(iterations={ppo_iterations}), "
             f"e.npg_fingerprint(T={npg_iterations}))")
-    result = subprocess.run([sys.executable, "-c", code], env=env, cwd=HERE, capture_output=True,
+    result = subprocess.run([sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True,
                             text=True, check=True)
     ppo_hash, npg_hash = result.stdout.split()
     return ppo_hash, npg_hash

@@ -50,12 +50,12 @@ SWEEPS = ([(env, param, values) for env in PPO_ENVS for param, values in ONE_FAC
 
 
 def bench_command(env):
-    return f"bench_ppo.py --env {env} --seeds {VALIDATION_SEEDS[env]} --csv {VALIDATION_CSV.format(env=env)}"
+    return f"-m tools.bench_ppo --env {env} --seeds {VALIDATION_SEEDS[env]} --csv {VALIDATION_CSV.format(env=env)}"
 
 
 def candidate_command(name):
     env, seeds = CANDIDATE_RUNS[name]
-    return f"bench_ppo.py --env {env} --config {CANDIDATES}/{name}.yaml --seeds {seeds} --csv {CANDIDATES}/{name}.csv"
+    return f"-m tools.bench_ppo --env {env} --config {CANDIDATES}/{name}.yaml --seeds {seeds} --csv {CANDIDATES}/{name}.csv"
 
 
 def sweep_paths(env, param):
@@ -65,11 +65,11 @@ def sweep_paths(env, param):
 
 
 def sweep_command(env, param, values):
-    return f"sweeps.py --env {env} --param {param} --values {values} --seeds {TRIAL_SEEDS}"
+    return f"-m tools.sweeps --env {env} --param {param} --values {values} --seeds {TRIAL_SEEDS}"
 
 
 # The tuning record that sweeps (and tune.py) rewrite from the study they add their trials to.
-RECORD = ["tune.db", "hyperparameters.yaml"]
+RECORD = ["answers/tune.db", "hyperparameters.yaml"]
 
 # Each part of the plan, in order: its commands (run as `python <command>` in the project's folder),
 # each with the committed files it writes.
@@ -78,14 +78,14 @@ STEPS = {
         ("train_npg.py", ["learned_policy/NPG/expert_theta.npy", "learned_policy/NPG/rewards.csv",
                           "answers/npg_curve.png"]),
         (f"train_npg.py --seeds {NPG_SEEDS}", ["answers/npg_seeds.csv"]),
-        ("train_npg.py --eval --record answers/npg_cartpole.gif", ["answers/npg_cartpole.gif"]),
+        ("train_npg.py --eval --gif answers/npg_cartpole.gif", ["answers/npg_cartpole.gif"]),
     ],
     "ppo": [step for env in PPO_ENVS for step in (
         (f"ppo.py --env {env}", [f"learned_policy/{env}/{name}"
                                  for name in ("model.pt", "metrics.csv", "learning_curve.png")]),
-        (f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif", [f"answers/ppo_{env}.gif"]),
+        (f"ppo.py --env {env} --eval --gif answers/ppo_{env}.gif", [f"answers/ppo_{env}.gif"]),
     )],
-    "report": [("make_report.py", ["answers/answers.md", "answers/answers.pdf", "README.md"])],
+    "report": [("-m tools.make_report", ["answers/answers.md", "answers/answers.pdf", "README.md"])],
     "bench": [(bench_command(env), [VALIDATION_CSV.format(env=env)]) for env in PPO_ENVS],
     "candidates": [(candidate_command(name), [f"{CANDIDATES}/{name}.csv"]) for name in CANDIDATE_RUNS],
     "sweeps": [(sweep_command(env, param, values), sweep_paths(env, param) + RECORD)
@@ -99,8 +99,8 @@ DEFAULT_PARTS = ["npg", "ppo", "report"]  # the long parts (bench, candidates, s
 # sweeps) time their runs: they run one command at a time with nothing beside them, and the
 # report waits for everything before it.
 PARALLEL_PARTS = ("npg", "ppo")
-NEEDS = {"train_npg.py --eval --record answers/npg_cartpole.gif": "train_npg.py",
-         **{f"ppo.py --env {env} --eval --record answers/ppo_{env}.gif": f"ppo.py --env {env}" for env in PPO_ENVS}}
+NEEDS = {"train_npg.py --eval --gif answers/npg_cartpole.gif": "train_npg.py",
+         **{f"ppo.py --env {env} --eval --gif answers/ppo_{env}.gif": f"ppo.py --env {env}" for env in PPO_ENVS}}
 
 
 def stages(parts):

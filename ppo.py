@@ -784,8 +784,8 @@ def parse_args(argv):
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
     parser.add_argument("--eval_seed", type=int, default=2025,
-                        help="seed of the evaluation episodes, and the reset seed of the --record episode")
-    parser.add_argument("--record", metavar="PATH",
+                        help="seed of the evaluation episodes, and the reset seed of the --gif episode")
+    parser.add_argument("--gif", metavar="PATH",
                         help="with --eval: also save one whole episode as a GIF at PATH (default: no GIF)")
     parser.add_argument("--no_progress", action="store_true", help="no progress bar or progress lines")
     group = parser.add_argument_group(heading.replace("%", "%%"))
@@ -821,13 +821,13 @@ def run_evaluation(args):
     episodes = evaluate(model, args.env, args.episodes, args.eval_seed)
     totals = episodes.totals
     print(evaluation_summary(args.env, totals) + "; " + endings_summary(args.env, episodes))
-    if args.record:
+    if args.gif:
         def act(obs):
             with torch.no_grad():
                 return model.action_value(torch.as_tensor(obs, dtype=torch.float32))[0].numpy()
-        total, steps = record_gif(args.env, act, args.record, seed=args.eval_seed)
+        total, steps = record_gif(args.env, act, args.gif, seed=args.eval_seed)
         print(f"recorded one whole episode (reset seed {args.eval_seed}, {steps} steps, total reward "
-              f"{total:.1f}) to {args.record}")
+              f"{total:.1f}) to {args.gif}")
     target = TARGETS.get(args.env)
     return 0 if target is None or totals.mean() >= target else 1
 

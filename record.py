@@ -21,7 +21,7 @@ import ppo
 from common import atomic_path
 from experiments import changes_from_block, summarize
 
-DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "tune.db")
+DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "answers", "tune.db")
 # Heartbeats and their retry have been "experimental" since Optuna 2.8; the warning would only add
 # noise to every worker's output.
 warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning,

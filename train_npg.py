@@ -196,12 +196,12 @@ def parse_args(argv=None):
                       help="train once per seed (e.g. 0-19 or 0,4,7) and write every "
                            "iteration's reward to answers/npg_seeds.csv; saves no theta "
                            "(default: one run, with --seed)")
-    parser.add_argument("--record", metavar="PATH",
+    parser.add_argument("--gif", metavar="PATH",
                         help="with --eval: also save one whole episode of the policy as a GIF at "
                              "PATH, reset with --seed (default: no GIF)")
     args = parser.parse_args(argv)
-    if args.record and not args.eval:
-        parser.error("--record needs --eval")
+    if args.gif and not args.eval:
+        parser.error("--gif needs --eval")
     return args
 
 
@@ -268,11 +268,11 @@ def run_eval(args):
     verdict = "PASS" if np.mean(totals) > TARGET else "FAIL"
     print(f"{os.path.relpath(THETA_PATH)} on {EVAL_EPISODES} fresh {ENV_ID} episodes: "
           f"{np.mean(totals):.1f} +- {np.std(totals):.1f} ({verdict}, target > {TARGET})")
-    if args.record:
+    if args.gif:
         act = policy_actor(theta, env.action_space.n)
-        total, steps = record_gif(ENV_ID, act, args.record, seed=args.seed)
+        total, steps = record_gif(ENV_ID, act, args.gif, seed=args.seed)
         print(f"recorded one whole episode (reset seed {args.seed}, {steps} steps, total reward "
-              f"{total:.0f}) to {args.record}")
+              f"{total:.0f}) to {args.gif}")
 
 
 def main():

@@ -8,7 +8,7 @@
 Every trial, searched or given with --try, lands in the Optuna storage (default: the SQLite
 file tune.db here; nothing to install or start). Workers on one machine or many share a study
 by pointing --storage at one URL: sqlite:///tune.db locally, or
-postgresql+psycopg2://user:pass@host:port/db (python study_server.py starts such a server) or
+postgresql+psycopg2://user:pass@host:port/db (python -m tools.study_server starts such a server) or
 mysql+pymysql://user:pass@host/db for a cluster. When a worker finishes, the record of every
 trial (config, what it changed from the block, score over seeds, training time, worker) is
 rewritten under the `tuning_record` key of hyperparameters.yaml by record.py; the env blocks

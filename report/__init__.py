@@ -1,4 +1,4 @@
-"""The report builder behind `python make_report.py`, in layers that data flows through one way:
+"""The report builder behind `python -m tools.make_report`, in layers that data flows through one way:
 
     load     the one place that reads files: the logs the plan's commands wrote, the blocks and
              the tuning record of hyperparameters.yaml, the env definitions, the commands' defaults

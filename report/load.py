@@ -28,7 +28,7 @@ CPU_CORES = 2  # of the machine that measured every committed log; no log record
 # from before evaluation during training and the CPU pins.
 EARLIER_CSV = "answers/bench/earlier_block/{env}.csv"
 EARLIER_COMMIT = "96a7391"
-EARLIER_COMMAND = ("python bench_ppo.py --env {env} --seeds " + plan.TUNING_SEEDS + " --csv {path} "
+EARLIER_COMMAND = ("python -m tools.bench_ppo --env {env} --seeds " + plan.TUNING_SEEDS + " --csv {path} "
                    f"(at commit {EARLIER_COMMIT})")
 # A first final block's run on validation seeds, stopped after its first failure, before
 # bench_ppo.py wrote rows as it went: its printed log is what remains.

@@ -173,7 +173,7 @@ def bench_paragraphs(report, env, e, facts):
         bench = e[kind]
         if bench is None:  # no candidate run has the final block
             report.missing(f"the {env} benchmark on the {kind} seeds",
-                           f"python bench_ppo.py --env {env} --config <the final block> --seeds ...")
+                           f"python -m tools.bench_ppo --env {env} --config <the final block> --seeds ...")
             continue
         report.add(f"The final configuration on the {label} (`{bench['command']}`, one training at a "
                    f"time on the {facts['cores']}-core machine). Score: mean +- std of the total reward over "
@@ -196,8 +196,8 @@ def record_paragraphs(report, env, e, facts):
     rows = record["rows"]
     report.add(f"Configurations tried ({len(rows)}, from `tuning_record` in hyperparameters.yaml). The source "
                f"names the command that ran the trial: *search* `python tune.py --env_id {env} --num_trials ...`, "
-               f"*given* `python tune.py --env_id {env} --try name=value ...`, *sweep* `python sweeps.py` (see "
-               f"{SECTIONS['analysis']}), *benchmark* `python bench_ppo.py --env {env} --seeds "
+               f"*given* `python tune.py --env_id {env} --try name=value ...`, *sweep* `python -m tools.sweeps` (see "
+               f"{SECTIONS['analysis']}), *benchmark* `python -m tools.bench_ppo --env {env} --seeds "
                f"{facts['tuning_seeds']}`. "
                f"A trial with n scores trained the first n of the tuning seeds {facts['tuning_seeds']} (`--seeds`, "
                f"default {facts['trial_seeds']}); its score is the mean over them of the {facts['episodes']}-episode "
@@ -481,9 +481,9 @@ def section_action_spaces(report, facts):
                      f"{words(facts['action_reading'][env]['choices'])} scaling choices." for env in continuous)
     equal, compared_runs = facts["repeats"]
     text += (f" Each row below removes one of them ({compared} is shown for comparison), on training seeds "
-             f"{facts['sweep_seeds']}, made by `python sweeps.py --env <env> --param <name> --values <value> --seeds "
+             f"{facts['sweep_seeds']}, made by `python -m tools.sweeps --env <env> --param <name> --values <value> --seeds "
              f"{facts['trial_seeds']}` with the row's name=value; the first row is the same seeds' runs of the block "
-             "the sweeps ran, in its seed benchmark (`python bench_ppo.py --env <env> --seeds "
+             "the sweeps ran, in its seed benchmark (`python -m tools.bench_ppo --env <env> --seeds "
              f"{facts['earlier_seeds']}` at commit {facts['earlier_commit']}). A run is fixed by its configuration and "
              f"seed: of the sweeps' runs that repeat that block, {equal} of {compared_runs} score exactly what the "
              "benchmark's run of the same seed scored.")
@@ -561,7 +561,7 @@ def section_sample_efficiency(report, facts):
         medians = ", ".join(f"{env} {e['validation']['steps_to_target_median']:,.0f} (reached by "
                             f"{len(e['steps_to_target'])}/{e['validation']['seeds']} seeds)"
                             for env, e in ((env, facts["envs"][env]) for env in order))
-        report.add(f"Measured (`python bench_ppo.py --env <env>`, on each env's validation seeds, rolling mean of "
+        report.add(f"Measured (`python -m tools.bench_ppo --env <env>`, on each env's validation seeds, rolling mean of "
                    f"the last {facts['window']} training episodes; the last column from `learned_policy/<env>/"
                    f"metrics.csv`, written by `python ppo.py --env <env>` with {block_seed}): ordered by env "
                    f"steps, {medians}. " + sample_reading(facts))
@@ -709,8 +709,8 @@ def markdown(facts):
     """The whole report, answers/answers.md."""
     report = Report()
     report.add("# Policy gradients: NPG and PPO, report",
-               "Every figure and table below was made by `python make_report.py` from logs that the named "
-               "commands wrote; `python reproduce.py` reruns the trainings. "
+               "Every figure and table below was made by `python -m tools.make_report` from logs that the named "
+               "commands wrote; `python -m tools.reproduce` reruns the trainings. "
                f"Machine: {facts['cores']} CPU cores, no GPU.")
     section_npg(report, facts["npg"])
     report.add(f"## {SECTIONS['ppo']} PPO: hyperparameters, final configurations, learning curves")
@@ -736,8 +736,8 @@ def results_table(facts):
         lines.append(f"| {env} | {e['target']:g} | " + " | ".join(cells) + " |")
     lines.append("")
     lines.append(f"Each score is the mean over {facts['episodes']} fresh evaluation episodes of one training seed, "
-                 "trained with the final block; measured with `python bench_ppo.py --env <env>` (validation seeds, its "
+                 "trained with the final block; measured with `python -m tools.bench_ppo --env <env>` (validation seeds, its "
                  "default) and on the candidate runs of answers/bench/candidates/ whose block is the final one (tuning "
                  f"seeds), on {facts['cores']} CPU cores, one training at a time; the table is written by "
-                 "`python make_report.py`.")
+                 "`python -m tools.make_report`.")
     return "\n".join(lines)

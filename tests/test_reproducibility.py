@@ -61,7 +61,7 @@ def test_this_process_runs_pinned():
 def test_eval_prints_the_same_line_twice():
     command = [sys.executable, "ppo.py", "--env", "CartPole-v0", "--eval", "--episodes", "20",
                "--eval_seed", "7"]
-    first, second = (subprocess.run(command, cwd=experiments.HERE, capture_output=True, text=True)
+    first, second = (subprocess.run(command, cwd=experiments.ROOT, capture_output=True, text=True)
                      for _ in range(2))
     assert first.returncode == 0, first.stderr
     assert first.stdout == second.stdout and "over 20 episodes" in first.stdout

@@ -1,8 +1,8 @@
 """Start or stop a PostgreSQL server that holds the Optuna studies of several machines.
 
-    python study_server.py start --dir pgdata                         # port 5432, every address
-    python study_server.py start --dir pgdata --port 5433 --listen 127.0.0.1
-    python study_server.py stop --dir pgdata
+    python -m tools.study_server start --dir pgdata                         # port 5432, every address
+    python -m tools.study_server start --dir pgdata --port 5433 --listen 127.0.0.1
+    python -m tools.study_server stop --dir pgdata
 
 The first start makes a database cluster in --dir with PostgreSQL's initdb: one user and one
 database, both named optuna, and a random password kept in --dir/password. A connection from

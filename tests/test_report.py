@@ -11,11 +11,11 @@ import pytest
 import torch
 
 from common import parse_seeds
-import make_report
+from tools import make_report
 import plan
 from report import facts, load, pdf, text
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 LAYERS = ["load", "facts", "figures", "text", "pdf"]  # the order data flows through report/
 
 

@@ -1,10 +1,10 @@
 """Regenerate every committed artefact: trained agents, their logs, plots and GIFs.
 
-    python reproduce.py                  # npg, ppo, report (about 2 minutes on 2 cores)
-    python reproduce.py --only ppo       # one part: npg, ppo, report, bench, candidates, sweeps
-    python reproduce.py --only bench     # the validation-seed benchmarks of answers/bench/
-    python reproduce.py --only candidates  # the candidate blocks' runs on tuning seeds
-    python reproduce.py --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
+    python -m tools.reproduce                  # npg, ppo, report (about 2 minutes on 2 cores)
+    python -m tools.reproduce --only ppo       # one part: npg, ppo, report, bench, candidates, sweeps
+    python -m tools.reproduce --only bench     # the validation-seed benchmarks of answers/bench/
+    python -m tools.reproduce --only candidates  # the candidate blocks' runs on tuning seeds
+    python -m tools.reproduce --only sweeps    # the Section 2.7 sweeps of answers/sweeps/ (134 minutes of training)
 
 The report is built from the committed benchmark and sweep logs, so the default run leaves those
 two long parts out. A sweep skips the runs its CSV already holds: delete answers/sweeps/ first to

@@ -7,7 +7,7 @@ as the starter code does. Runs alternate between the variants so that a change o
 load hits both; each wall time is the median over --repeats runs, measured in this process
 (interpreter start-up and imports excluded). The final rewards show that both learn.
 
-    python bench_npg.py --repeats 3
+    python -m tools.bench_npg --repeats 3
 """
 import os
 

@@ -1,6 +1,6 @@
 """tune.py on a real PostgreSQL server: two machines sharing one study, and a machine lost mid-trial.
 
-    python -m pytest -q test_tune.py
+    python -m pytest -q tests/test_tune.py
 
 A machine is a copy of the project in a folder of its own, with its own hyperparameters.yaml,
 running tune.py as a process of its own. The server is a throwaway one, started and stopped by
@@ -31,7 +31,7 @@ import ppo
 
 pytestmark = pytest.mark.slow  # a real server and tune.py trainings in subprocesses
 
-PROJECT = os.path.dirname(os.path.abspath(__file__))
+PROJECT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ENV_ID = "CartPole-v0"
 # One seed and a small step budget (a batch larger than it still makes one iteration): a trial
 # takes a few seconds.
@@ -117,13 +117,13 @@ def postgres_server(network):
         os.chmod(parent, 0o755)  # under root the server runs as postgres, which must reach its folder
         folder = os.path.join(parent, "pg")
         try:
-            started = subprocess.run([*network["server"], sys.executable, "study_server.py", "start",
+            started = subprocess.run([*network["server"], sys.executable, "-m", "tools.study_server", "start",
                                       "--dir", folder, "--port", str(free_port()), "--listen", network["listen"]],
                                      cwd=PROJECT, capture_output=True, text=True, timeout=120)
             assert started.returncode == 0, started.stdout + started.stderr
             yield started.stdout.splitlines()[-1]
         finally:
-            subprocess.run([*network["server"], sys.executable, "study_server.py", "stop", "--dir", folder],
+            subprocess.run([*network["server"], sys.executable, "-m", "tools.study_server", "stop", "--dir", folder],
                            cwd=PROJECT, capture_output=True, timeout=120)
 
 

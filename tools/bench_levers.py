@@ -1,7 +1,7 @@
 """Where a PPO training's time goes, and what each speed lever of the trainer bought, one at a time.
 
-    python bench_levers.py                       # both parts on the LunarLander-v2 block
-    python bench_levers.py --part breakdown --env Reacher-v4
+    python -m tools.bench_levers                       # both parts on the LunarLander-v2 block
+    python -m tools.bench_levers --part breakdown --env Reacher-v4
 
 Part 1 (breakdown): the cost of one collection step (all num_envs envs) and of one gradient step
 (one minibatch), taken apart: the simulator, the policy's forward pass, the buffer stores and the
@@ -44,7 +44,7 @@ import torch
 import models
 import ppo
 from common import HelpFormatter, positive_int
-from experiments import HERE, TRAIN_DEFAULTS, block_config
+from experiments import ROOT, TRAIN_DEFAULTS, block_config
 from plan import TARGETS
 
 LOOPS = 7  # timed loops per figure of the breakdown
@@ -175,7 +175,7 @@ def print_breakdown(env_id):
     config = full_block(env_id)
     pinned = breakdown(env_id)
     child_env = {**{k: v for k, v in os.environ.items() if k not in cpu_pin.PINS}, "CPU_PIN": "off"}
-    out = subprocess.run([sys.executable, "-c", BREAKDOWN_CHILD.format(env=env_id)], env=child_env, cwd=HERE,
+    out = subprocess.run([sys.executable, "-c", BREAKDOWN_CHILD.format(env=env_id)], env=child_env, cwd=ROOT,
                          capture_output=True, text=True, check=True).stdout
     unpinned = json.loads(out.strip().splitlines()[-1])
     print(f"part 1: {env_id} block, {config['num_envs']} envs, minibatch {config['minibatch_size']}: "
@@ -291,7 +291,7 @@ def training_rate(env_id, config, seed):
 
 
 def evaluation_seconds(env_id, batched):
-    model = ppo.load_model(os.path.join(HERE, ppo.DEFAULT_OUT, env_id, "model.pt"), env_id)
+    model = ppo.load_model(os.path.join(ROOT, ppo.DEFAULT_OUT, env_id, "model.pt"), env_id)
     envs = [ppo.make_env(env_id)() for _ in range(100)]
     seeds = np.random.default_rng(0).integers(2**31, size=100)
     torch.manual_seed(0)

@@ -1,7 +1,7 @@
 """What the CPU pins of cpu_pin.py change, and what each costs in speed.
 
-    python bench_pins.py                 # both parts, 3 timing repeats
-    python bench_pins.py --repeats 5
+    python -m tools.bench_pins                 # both parts, 3 timing repeats
+    python -m tools.bench_pins --repeats 5
 
 Part 1 (effect): short PPO (CartPole-v0 block, 4 iterations) and NPG (N=20, T=3) trainings run
 in fresh interpreters, pinned and unpinned, under outside settings that stand in for other CPUs
@@ -20,7 +20,7 @@ import subprocess
 import sys
 
 from common import HelpFormatter, positive_int
-from experiments import HERE, STAND_IN_CPUS, fingerprints_in_subprocess
+from experiments import ROOT, STAND_IN_CPUS, fingerprints_in_subprocess
 
 # A fixed amount of work: with evaluation during training, two code paths would stop at different
 # iterations, and the time would measure the stopping point instead of the kernels.
@@ -57,7 +57,7 @@ def timed(setting):
     env = {k: v for k, v in os.environ.items() if k not in cpu_pin.PINS}
     env["CPU_PIN"] = setting
     env["OPENBLAS_NUM_THREADS"] = "1"  # as `python train_npg.py` runs
-    out = subprocess.run([sys.executable, "-c", TIMED], env=env, cwd=HERE, capture_output=True,
+    out = subprocess.run([sys.executable, "-c", TIMED], env=env, cwd=ROOT, capture_output=True,
                          text=True, check=True).stdout.split()
     return float(out[0]), float(out[1])
 

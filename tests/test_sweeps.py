@@ -15,7 +15,7 @@ import record
 from common import read_csv, value_label, write_csv
 from experiments import read_sweep, sweep_files
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 ENV_ID, PARAM, VALUES = "CartPole-v0", "ent_coef", ["0", "0.01", "0.05"]
 # Two iterations of 2 envs x 32 steps: a run takes well under a second after the imports.
 TINY = {"epochs": 2, "num_steps": 32, "num_envs": 2, "minibatch_size": 32, "eval_every": 0}
@@ -23,10 +23,10 @@ TINY = {"epochs": 2, "num_steps": 32, "num_envs": 2, "minibatch_size": 32, "eval
 
 def sweep(folder, seeds):
     """sweeps.py on the tiny block, as its own process (its own session, so that a kill takes it whole)."""
-    return subprocess.Popen([sys.executable, os.path.join(HERE, "sweeps.py"), "--env", ENV_ID, "--param", PARAM,
+    return subprocess.Popen([sys.executable, "-m", "tools.sweeps", "--env", ENV_ID, "--param", PARAM,
                              "--values", *VALUES, "--seeds", seeds, "--out", str(folder / "sweeps"),
                              "--storage", f"sqlite:///{folder / 'study.db'}", "--config", str(folder / "hp.yaml")],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True, cwd=HERE)
 
 
 def ran(output):

@@ -1,6 +1,6 @@
 """The grader's calls on an unpacked submission, one check per process, for `make_submit.py --check`.
 
-    python -P submit_checks.py CHECK [ARG ...]      # run by make_submit.py, cwd = the unpacked zip
+    python -P tools/submit_checks.py CHECK [ARG ...]      # run by make_submit.py, cwd = the unpacked zip
 
 make_submit.py starts this file with the unpacked zip as the current folder and as the only
 project folder on sys.path (-P keeps this file's own folder off it), so every project import

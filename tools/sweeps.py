@@ -1,7 +1,7 @@
 """One-hyperparameter studies: change one value of an env's committed block, train several seeds.
 
-    python sweeps.py --env LunarLander-v2 --param ent_coef --values 0 0.001 0.01 0.05 --seeds 0-2
-    python sweeps.py --env Reacher-v4 --param obs_norm --values true false
+    python -m tools.sweeps --env LunarLander-v2 --param ent_coef --values 0 0.001 0.01 0.05 --seeds 0-2
+    python -m tools.sweeps --env Reacher-v4 --param obs_norm --values true false
 
 Results go to answers/sweeps/<env>__<param>.csv (one row per value and seed: score, training
 time, env steps to target) and <env>__<param>__curves.csv (the learning curves). Both files are

@@ -1,6 +1,6 @@
 """Tests of make_submit.py: what goes in the zip, and that --check fails a broken zip with its reason.
 
-    python -m pytest -q test_submit.py
+    python -m pytest -q tests/test_submit.py
 
 The zip's contents are checked against the issue's list written out by hand below and against
 small git repositories made here, whose imports are known. The --check tests run the real
@@ -13,7 +13,7 @@ import zipfile
 import pytest
 import yaml
 
-import make_submit
+from tools import make_submit
 
 # The handout's files as the issue lists them: the spec, written out apart from make_submit.py.
 HANDOUT_FILES = {
@@ -26,7 +26,7 @@ HANDOUT_FILES = {
 
 def run(*args):
     """make_submit.py in its own process, as a person runs it: (exit code, stdout + stderr)."""
-    out = subprocess.run([sys.executable, "make_submit.py", *args], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-m", "tools.make_submit", *args], capture_output=True, text=True, cwd=make_submit.ROOT,
                          timeout=600)
     return out.returncode, out.stdout + out.stderr
 
@@ -129,7 +129,7 @@ def test_zip_holds_the_committed_content_not_the_work_tree(tmp_path, capsys):
 @pytest.mark.parametrize("files,drop,message", [
     (submission_files(), "learned_policy/Reacher-v4/model.pt",
      "learned_policy/Reacher-v4/model.pt does not exist: make it with `python ppo.py --env Reacher-v4`"),
-    (submission_files(), "answers/answers.pdf", "make it with `python make_report.py`"),
+    (submission_files(), "answers/answers.pdf", "make it with `python -m tools.make_report`"),
     (submission_files(**{"ppo.py": "import pinning\n", "pinning.py": ""}), "pinning.py",
      "pinning.py is imported by ppo.py but not committed: git add pinning.py"),
 ])
@@ -151,7 +151,7 @@ def test_usage_errors_are_one_line(tmp_path, capsys):
     with pytest.raises(SystemExit):
         make_submit.main(["--check", str(tmp_path / "absent.zip")])
     err = capsys.readouterr().err.strip()
-    assert err == f"error: no zip at {tmp_path / 'absent.zip'}; make it with: python make_submit.py"
+    assert err == f"error: no zip at {tmp_path / 'absent.zip'}; make it with: python -m tools.make_submit"
     with pytest.raises(SystemExit):
         make_submit.main(["--quick"])
     assert "--quick needs --check" in capsys.readouterr().err

@@ -1,7 +1,7 @@
 """Benchmark the committed PPO configurations: time, throughput, sample efficiency, score.
 
-    python bench_ppo.py --env LunarLander-v2 --seeds 0-9      # train + evaluate each seed
-    python bench_ppo.py --env LunarLander-v2 --throughput     # trainer vs. the simulator alone
+    python -m tools.bench_ppo --env LunarLander-v2 --seeds 0-9      # train + evaluate each seed
+    python -m tools.bench_ppo --env LunarLander-v2 --throughput     # trainer vs. the simulator alone
 
 Seeds run one after another (never two trainings at once: their timings would be meaningless).
 Per seed it prints training wall time, env steps/s, the env steps and seconds until the

@@ -1,6 +1,6 @@
 """Build the report, answers/answers.md and answers/answers.pdf, from the committed logs.
 
-    python make_report.py
+    python -m tools.make_report
 
 Reads only files that the commands of the experiment plan (plan.py) wrote, and names the command
 beside each figure and table; --help lists the logs it reads with their commands. Rerunning it on
@@ -18,7 +18,7 @@ import gymnasium  # noqa: F401  (before common: importing it later would put its
 from common import HelpFormatter, atomic_path
 from report import facts, figures, load, pdf, text
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 README_MARKERS = ("<!-- results:begin -->", "<!-- results:end -->")
 
 
@@ -48,7 +48,7 @@ def build(root):
     update_readme(os.path.join(root, "README.md"), text.results_table(found))
 
 
-def main(argv=None, root=HERE):
+def main(argv=None, root=ROOT):
     summary, details = __doc__.split("\n\n", 1)
     details += "\nLogs read, each with what writes it:\n" + "\n".join(f"  {made}\n      {by}"
                                                                       for made, by in load.logs_read())

@@ -1,8 +1,8 @@
 """Build submit.zip from the committed tree (handout Section 3), and check it as the grader runs it.
 
-    python make_submit.py                   # write submit.zip from HEAD
-    python make_submit.py --check           # unpack it into an empty folder, run the grader's calls there
-    python make_submit.py --check --quick   # the same without the grader's two trainings
+    python -m tools.make_submit                   # write submit.zip from HEAD
+    python -m tools.make_submit --check           # unpack it into an empty folder, run the grader's calls there
+    python -m tools.make_submit --check --quick   # the same without the grader's two trainings
 
 The zip is made from the HEAD commit, not from the work tree: a listed file with uncommitted
 changes goes in as committed (a note names it), and an untracked file never goes in. It holds
@@ -32,9 +32,9 @@ import zipfile
 
 from common import atomic_path, run_command
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_ZIP = os.path.join(HERE, "submit.zip")
-CHECKS_SCRIPT = os.path.join(HERE, "submit_checks.py")
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
+DEFAULT_ZIP = os.path.join(ROOT, "submit.zip")
+CHECKS_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "submit_checks.py")
 
 # The submission, stated once. Files written by hand:
 SOURCES = ["npg_utils.py", "train_npg.py", "test_npg.py", "models.py", "ppo.py", "test_ppo.py", "tune.py",
@@ -44,7 +44,7 @@ ARTEFACTS = {
     "learned_policy/NPG/expert_theta.npy": "python train_npg.py",
     **{f"learned_policy/{env}/model.pt": f"python ppo.py --env {env}"
        for env in ("CartPole-v0", "LunarLander-v2", "Reacher-v4")},
-    "answers/answers.pdf": "python make_report.py",
+    "answers/answers.pdf": "python -m tools.make_report",
 }
 ZIP_NAMES = {"answers/answers.pdf": "answers.pdf"}  # the handout wants the report at the zip's root
 
@@ -192,7 +192,7 @@ def build(repo, out):
     total = sum(len(head.read(entry.path)) for entry in entries)
     check_arg = "" if out == DEFAULT_ZIP else f" {shown(out)}"
     print(f"wrote {shown(out)}: {len(entries)} files, {total:,} B, {os.path.getsize(out):,} B "
-          f"zipped; check it with: python make_submit.py --check{check_arg}")
+          f"zipped; check it with: python -m tools.make_submit --check{check_arg}")
 
 
 # --- --check ----------------------------------------------------------------------------------
@@ -299,7 +299,7 @@ def print_table(rows):
 def check(zip_path, quick):
     """Unpack the zip into an empty folder, run every check there, print the table; exit code."""
     if not os.path.isfile(zip_path):
-        raise ValueError(f"no zip at {shown(zip_path)}; make it with: python make_submit.py")
+        raise ValueError(f"no zip at {shown(zip_path)}; make it with: python -m tools.make_submit")
     try:
         archive = zipfile.ZipFile(zip_path)
     except zipfile.BadZipFile:
@@ -357,7 +357,7 @@ def parse_args(argv):
     return args
 
 
-def main(argv=None, repo=HERE):
+def main(argv=None, repo=ROOT):
     """The command line; `repo` is the repository to zip (the tests give it small ones of their own)."""
     args = parse_args(argv)
 

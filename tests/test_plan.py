@@ -9,7 +9,7 @@ import yaml
 
 import plan
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 README = open(os.path.join(HERE, "README.md")).read()
 
 
@@ -39,12 +39,12 @@ def test_the_handout_modules_targets_are_the_plans():
 
 
 def test_the_readme_names_only_parts_of_the_plan():
-    parts = re.findall(r"python reproduce\.py --only (\w+)", README)
+    parts = re.findall(r"python -m tools\.reproduce --only (\w+)", README)
     assert parts and set(parts) <= set(plan.STEPS)
 
 
 def test_the_readmes_sweep_list_is_the_plans():
-    assert set(readme_commands("sweeps.py")) == set(plan.commands(["sweeps"]))
+    assert set(readme_commands("-m tools.sweeps")) == set(plan.commands(["sweeps"]))
 
 
 def test_the_readmes_artefact_commands_are_in_the_plan():
@@ -52,17 +52,17 @@ def test_the_readmes_artefact_commands_are_in_the_plan():
     # A command that writes a committed file (a GIF, the per-seed CSV) is a step of the plan.
     for script in ("train_npg.py", "ppo.py"):
         for command in readme_commands(script):
-            if "--record answers/" in command or "--seeds" in command:
+            if "--gif answers/" in command or "--seeds" in command:
                 assert command in planned, command
     # The benchmarks shown run validation seeds of the plan, or its tuning seeds.
     bench_seeds = set(plan.VALIDATION_SEEDS.values()) | {plan.TUNING_SEEDS}
-    for command in readme_commands("bench_ppo.py"):
+    for command in readme_commands("-m tools.bench_ppo"):
         seeds = re.search(r"--seeds (\S+)", command)
         assert seeds is None or seeds.group(1) in bench_seeds, command
 
 
 def test_plan_and_reproduce_load_no_numerical_library():
-    code = "import reproduce, sys; print(sorted({'numpy', 'torch', 'optuna'} & set(sys.modules)))"
+    code = "from tools import reproduce; import sys; print(sorted({'numpy', 'torch', 'optuna'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], cwd=HERE, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 
@@ -90,6 +90,6 @@ def test_stages_run_every_command_once_and_each_after_what_it_needs():
     measured = set(plan.commands(["bench", "candidates", "sweeps"]))
     assert all(stage == [[stage[0][0]]] for stage in planned if stage[0][0] in measured)
     # The report comes after every training.
-    report = next(i for i, stage in enumerate(planned) if stage == [["make_report.py"]])
+    report = next(i for i, stage in enumerate(planned) if stage == [plan.commands(["report"])])
     trainings = set(plan.commands(plan.PARALLEL_PARTS))
     assert all(i < report for i, stage in enumerate(planned) for chain in stage for c in chain if c in trainings)
