@@ -238,6 +238,25 @@ def parse_seeds(text):
     return seeds
 
 
+def failure_upper_bound(failures, trials, confidence=0.95):
+    """One-sided Clopper-Pearson upper confidence bound on a failure rate seen `failures` times in
+    `trials`: the rate p at which `failures` or fewer in `trials` has probability 1 - confidence.
+    0 of 100 bounds it at 1 - 0.05 ** (1 / 100) = 2.95%; the bound of `trials` failures is 1."""
+    if not 0 <= failures <= trials or trials < 1:
+        raise ValueError(f"failure_upper_bound: {failures} failures in {trials} trials")
+    if failures == trials:
+        return 1.0
+
+    def at_most(p):  # P(X <= failures) for X ~ Binomial(trials, p); falls as p grows
+        return sum(math.comb(trials, k) * p ** k * (1 - p) ** (trials - k) for k in range(failures + 1))
+
+    low, high = failures / trials, 1.0
+    for _ in range(60):  # bisection to well below any printed digit
+        middle = (low + high) / 2
+        low, high = (middle, high) if at_most(middle) > 1 - confidence else (low, middle)
+    return (low + high) / 2
+
+
 def seed_list(text):
     """argparse type for `parse_seeds`."""
     try:
@@ -294,5 +313,3 @@ def _checked(kind, name, predicate):
 positive_int = _checked(int, "a positive integer", lambda v: v > 0)
 nonnegative_int = _checked(int, "a non-negative integer", lambda v: v >= 0)
 positive_float = _checked(float, "a positive number", lambda v: v > 0)
-nonnegative_float = _checked(float, "a non-negative number", lambda v: v >= 0)
-unit_float = _checked(float, "a number in [0, 1]", lambda v: 0 <= v <= 1)

@@ -6,12 +6,21 @@ command lists against it. It imports nothing (no numpy, no torch), so that repro
 it without loading the trainers.
 """
 # The handout's targets: a PPO policy passes at a mean over 100 evaluation episodes at or above its
-# env's; NPG's mean reward should go above NPG_TARGET. ppo.py and train_npg.py keep copies of their
-# own for the grader, who imports them alone; test_plan.py checks that the copies agree.
+# env's; NPG's mean reward should go above NPG_TARGET. ppo.py and train_npg.py import them from here.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 PPO_ENVS = list(TARGETS)
 NPG_TARGET = 190
 NPG_HINT_ITERATIONS = 15  # the handout's hint: above NPG_TARGET "in about 15 steps"
+# What the course grader asserts of val over 100 episodes, strictly above: 195 for both envs it
+# retrains (for LunarLander-v2 too, under the handout's 200); Reacher-v4's is the handout's -7.
+GRADER_THRESHOLDS = {"CartPole-v0": 195.0, "LunarLander-v2": 195.0, "Reacher-v4": -7.0}
+RETRAINED = ["CartPole-v0", "LunarLander-v2"]  # the envs the grader trains with their yaml block
+GRADER_TIMEOUT_S = 20 * 60
+# The handout's rule for that timeout on a slower machine: "trains in less than 12 minutes on
+# your local machine".
+LOCAL_BUDGET_S = 12 * 60
+EVAL_SEED = 2025  # seed of the evaluation episodes of `ppo.py --eval`, the GIFs and the submission checks
+RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a PPO training writes to <out>/<env>/
 
 # Training seeds. The blocks were chosen on TUNING_SEEDS and 100-114 (tune.py and the sweeps use
 # the first three, TRIAL_SEEDS; the candidate runs of CANDIDATES used 0-9 and 100-114);
@@ -123,6 +132,11 @@ def stages(parts):
                 chains.append([command])
         last_parallel = True
     return result
+
+
+def maker(path):
+    """The command of the plan that writes the committed file `path`."""
+    return next(command for steps in STEPS.values() for command, made in steps if path in made)
 
 
 def commands(parts):

@@ -33,12 +33,10 @@ from common import (
     HelpFormatter, Progress, atomic_path, note_overwrite, plot_curve, positive_int, record_gif, run_command,
     write_csv)
 from models import ActorCritic, ContinuousActorCritic, RunningMeanStd
+from plan import EVAL_SEED, RUN_FILES, TARGETS
 
-# The handout's targets: mean total reward over 100 consecutive evaluation episodes.
-TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyperparameters.yaml")
 DEFAULT_OUT = "learned_policy"  # the handout's folder of <env>/model.pt, relative to the working directory
-RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a training run writes to <out>/<env>/
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
 EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
 
@@ -783,7 +781,7 @@ def parse_args(argv):
     parser.add_argument("--eval", action="store_true",
                         help="evaluate <out>/<env>/model.pt instead of training")
     parser.add_argument("--episodes", type=positive_int, default=100, help="evaluation episodes (with --eval)")
-    parser.add_argument("--eval_seed", type=int, default=2025,
+    parser.add_argument("--eval_seed", type=int, default=EVAL_SEED,
                         help="seed of the evaluation episodes, and the reset seed of the --gif episode")
     parser.add_argument("--gif", metavar="PATH",
                         help="with --eval: also save one whole episode as a GIF at PATH (default: no GIF)")

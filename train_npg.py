@@ -34,10 +34,11 @@ import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
     HelpFormatter, Progress, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve,
     positive_float, positive_int, record_gif, run_command, seed_list, write_csv)
+from plan import NPG_TARGET  # noqa: E402
 
 ENV_ID = "CartPole-v0"
 HORIZON = 200  # CartPole-v0's time limit, also enforced here for envs without a TimeLimit
-TARGET = 190  # the handout: "average reward of over 190 in about 15 steps"
+TARGET = NPG_TARGET  # the handout: "average reward of over 190 in about 15 steps"
 EVAL_EPISODES = 100
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -4,7 +4,7 @@ import subprocess
 
 import pytest
 
-from common import Progress, read_csv, tracked_by_git, write_csv
+from common import Progress, failure_upper_bound, read_csv, tracked_by_git, write_csv
 
 
 def test_csv_cells_come_back_with_their_written_types(tmp_path):
@@ -56,3 +56,19 @@ def test_progress_disabled_writes_nothing():
     log = io.StringIO()
     assert list(Progress(range(5), "run", enabled=False, stream=log)) == list(range(5))
     assert log.getvalue() == ""
+
+
+@pytest.mark.parametrize("failures,trials", [(0, 100), (1, 100), (3, 115), (0, 20), (5, 20), (19, 20)])
+def test_failure_upper_bound_is_clopper_pearsons(failures, trials):
+    # The Clopper-Pearson upper bound is the 95% quantile of Beta(k + 1, n - k) (SciPy's, an
+    # implementation independent of ours).
+    beta = pytest.importorskip("scipy.stats").beta
+    assert failure_upper_bound(failures, trials) == pytest.approx(beta.ppf(0.95, failures + 1, trials - failures), abs=1e-9)
+
+
+def test_failure_upper_bound_of_no_failures_in_100_is_below_3_percent():
+    assert failure_upper_bound(0, 100) == pytest.approx(1 - 0.05 ** (1 / 100), abs=1e-12)
+    assert failure_upper_bound(0, 100) < 0.030 < failure_upper_bound(1, 100)
+    assert failure_upper_bound(20, 20) == 1.0
+    with pytest.raises(ValueError):
+        failure_upper_bound(3, 2)

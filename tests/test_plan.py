@@ -31,13 +31,6 @@ def readme_commands(script):
     return commands
 
 
-def test_the_handout_modules_targets_are_the_plans():
-    import ppo
-    import train_npg
-    assert ppo.TARGETS == plan.TARGETS
-    assert train_npg.TARGET == plan.NPG_TARGET
-
-
 def test_the_readme_names_only_parts_of_the_plan():
     parts = re.findall(r"python -m tools\.reproduce --only (\w+)", README)
     assert parts and set(parts) <= set(plan.STEPS)

@@ -31,6 +31,8 @@ import time
 import zipfile
 
 from common import atomic_path, run_command
+from plan import (EVAL_SEED, GRADER_THRESHOLDS, GRADER_TIMEOUT_S, LOCAL_BUDGET_S, NPG_TARGET, PPO_ENVS, RETRAINED,
+                  maker)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 DEFAULT_ZIP = os.path.join(ROOT, "submit.zip")
@@ -40,23 +42,11 @@ CHECKS_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "submit
 SOURCES = ["npg_utils.py", "train_npg.py", "test_npg.py", "models.py", "ppo.py", "test_ppo.py", "tune.py",
            "hyperparameters.yaml", "requirements.txt", "README.md"]
 # Files a command makes (path in the repository: that command):
-ARTEFACTS = {
-    "learned_policy/NPG/expert_theta.npy": "python train_npg.py",
-    **{f"learned_policy/{env}/model.pt": f"python ppo.py --env {env}"
-       for env in ("CartPole-v0", "LunarLander-v2", "Reacher-v4")},
-    "answers/answers.pdf": "python -m tools.make_report",
-}
+ARTEFACTS = {path: f"python {maker(path)}" for path in
+             ["learned_policy/NPG/expert_theta.npy", *[f"learned_policy/{env}/model.pt" for env in PPO_ENVS],
+              "answers/answers.pdf"]}
 ZIP_NAMES = {"answers/answers.pdf": "answers.pdf"}  # the handout wants the report at the zip's root
 
-# What the course grader asserts of val over 100 episodes, strictly above: 195 for both envs it
-# retrains (for LunarLander-v2 too, under the handout's 200); Reacher-v4's is the handout's -7.
-GRADER_THRESHOLDS = {"CartPole-v0": 195.0, "LunarLander-v2": 195.0, "Reacher-v4": -7.0}
-RETRAINED = ["CartPole-v0", "LunarLander-v2"]  # the envs the grader trains with their yaml block
-NPG_THRESHOLD = 190.0  # handout 1.5: "average reward of over 190"
-GRADER_TIMEOUT_S = 20 * 60
-# The handout's rule for that timeout on a slower machine: "trains in less than 12 minutes on
-# your local machine".
-LOCAL_BUDGET_S = 12 * 60
 HEARTBEAT_S = 30  # a progress line this often while a check runs
 
 Entry = collections.namedtuple("Entry", "name path note")  # name in the zip, path in HEAD, why it is in
@@ -267,8 +257,8 @@ def check_plan(quick):
         ("yaml blocks", ["yaml_blocks", *GRADER_THRESHOLDS],
          problems_judge(f"{len(GRADER_THRESHOLDS)} blocks bind to ppo.train(env_id=..., **block)")),
         ("NPG functions", ["npg_functions"], problems_judge("shapes and invariants hold on random inputs")),
-        ("NPG expert_theta.npy", ["npg_theta"], score_judge(NPG_THRESHOLD)),
-        *[(f"{env} model.pt", ["committed_model", env], score_judge(threshold))
+        ("NPG expert_theta.npy", ["npg_theta", str(EVAL_SEED)], score_judge(NPG_TARGET)),
+        *[(f"{env} model.pt", ["committed_model", env, str(EVAL_SEED)], score_judge(threshold))
           for env, threshold in GRADER_THRESHOLDS.items()],
         # Last, because the grader's train() saves over learned_policy/<env>/model.pt of the folder.
         *[(f"{env} training", None if quick else ["training", env],

@@ -16,7 +16,6 @@ import sys
 import time
 
 EPISODES = 100  # the grader's val(model, env, 100), and the handout's "100 consecutive episodes"
-EVAL_SEED = 2025  # np.random seed of the evaluation episodes, so a check's figure repeats
 NPG_D, NPG_A, NPG_S = 100, 2, 4  # the handout's shapes: d = 100 features, CartPole's 2 actions, |S| = 4
 
 
@@ -126,21 +125,23 @@ def npg_functions():
     return {"problems": problems}
 
 
-def npg_theta():
-    """expert_theta.npy on fresh CartPole-v0 episodes, through the project's own sampler."""
+def npg_theta(seed):
+    """expert_theta.npy on fresh CartPole-v0 episodes, through the project's own sampler; `seed`
+    seeds the episodes, so a check's figure repeats."""
     import gymnasium as gym
     import numpy as np
 
     import train_npg
 
     theta = np.load(os.path.join("learned_policy", "NPG", "expert_theta.npy"))
-    np.random.seed(EVAL_SEED)
+    np.random.seed(int(seed))
     _, total_rewards = train_npg.sample(theta, gym.make(train_npg.ENV_ID), EPISODES)
     return {"score": float(np.mean([np.sum(r) for r in total_rewards])), "episodes": EPISODES}
 
 
-def committed_model(env_id):
-    """learned_policy/<env_id>/model.pt loaded with plain torch.load, then val on gym.make(env_id)."""
+def committed_model(env_id, seed):
+    """learned_policy/<env_id>/model.pt loaded with plain torch.load, then val on gym.make(env_id),
+    with `seed` for the episodes' resets and the sampled actions."""
     import gymnasium as gym
     import numpy as np
     import torch
@@ -151,8 +152,8 @@ def committed_model(env_id):
     # One thread, as ppo.train runs: on single-state forward passes a second thread gives the
     # same actions and, while other work holds a core, makes val ten times slower.
     torch.set_num_threads(1)
-    np.random.seed(EVAL_SEED)  # the episodes' reset seeds
-    torch.manual_seed(EVAL_SEED)  # the sampled actions
+    np.random.seed(int(seed))  # the episodes' reset seeds
+    torch.manual_seed(int(seed))  # the sampled actions
     return {"score": ppo.val(model, gym.make(env_id), EPISODES), "episodes": EPISODES}
 
 
