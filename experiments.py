@@ -71,6 +71,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
     last = policy.history[-1]
     steps = last["env_steps"]
     target = plan.TARGETS.get(env_id, float("inf"))
+    grader_threshold = plan.GRADER_THRESHOLDS.get(env_id, float("inf"))
     steps_to_target, seconds_to_target = first_crossing(policy.history, target)
     return {
         "seed": seed,
@@ -85,6 +86,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
         "selected_iteration": ppo.selected_iteration(policy.history),
         "iterations": last["iteration"],
         "passed": bool(totals.mean() >= target),
+        "grader_passed": bool(totals.mean() > grader_threshold),
         "history": policy.history,
     }
 

@@ -1,55 +1,96 @@
-"""Benchmark the committed PPO configurations: time, throughput, sample efficiency, score.
+"""Benchmark the committed PPO configurations: pass rate over seeds, time, throughput, score.
 
     python -m tools.bench_ppo --env LunarLander-v2 --seeds 0-9      # train + evaluate each seed
+    python -m tools.bench_ppo --env CartPole-v0 --jobs 1            # one training at a time
     python -m tools.bench_ppo --env LunarLander-v2 --throughput     # trainer vs. the simulator alone
 
-Seeds run one after another (never two trainings at once: their timings would be meaningless).
-Per seed it prints training wall time, env steps/s, the env steps and seconds until the
-training's rolling 100-episode mean first reached the handout's target, and the evaluation mean
-+- std over 100 fresh episodes; then the medians. --csv writes the rows for the report, and
+Seeds run in --jobs worker processes at once (default: one per core). A seed's training and
+evaluation do not depend on what runs beside it or on the order of the seeds, so its score, env
+steps and returned iteration are the same whatever --jobs is; only its wall times change, and
+the output says how many trainings shared the machine. Per seed it prints training wall time,
+env steps/s, the env steps and seconds until the training's rolling 100-episode mean first
+reached the handout's target, and the evaluation mean +- std over 100 fresh episodes. The
+summary gives the pass count as the course grader judges it (val strictly above its threshold)
+and against the handout's target, each with the 95% upper confidence bound on the failure rate
+(one-sided Clopper-Pearson), then the medians. --csv writes the rows for the report, and
 --record adds the runs to the tuning study (record.py) as one trial (source "benchmark
 (bench_ppo.py)"), so the tuning record in hyperparameters.yaml lists them with the other
-configurations tried.
+configurations tried. docs/benchmarks.md says what each figure means.
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
 import argparse
+import multiprocessing
+import os
 import statistics
 import sys
 
 import ppo
-from common import HelpFormatter, fail, parse_seeds, positive_int, write_csv
+from common import HelpFormatter, failure_upper_bound, fail, parse_seeds, positive_int, write_csv
 from experiments import block_config, raw_env_rate, run_row, run_seed, summarize
-from plan import TARGETS, VALIDATION_SEEDS
+from plan import GRADER_THRESHOLDS, TARGETS, VALIDATION_SEEDS
 
 
 def fmt(value, spec):
     return format("-", spec.rstrip("dfe").split(".")[0]) if value is None else format(value, spec)
 
 
-def bench_seeds(env_id, config, seeds, csv_path, storage=None, config_path=ppo.DEFAULT_CONFIG):
-    print(f"{env_id}: {len(seeds)} seeds, target {TARGETS[env_id]:g}, config {config}")
-    print(f"{'seed':>4} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
-    runs = []
-    for seed in seeds:
-        run = run_seed(env_id, config, seed)
-        runs.append(run)
-        print(f"{seed:>4} {run['train_s']:>8.1f} {run['steps_per_s']:>8.0f} "
-              f"{fmt(run['steps_to_target'], '>12d')} {fmt(run['seconds_to_target'], '>8.1f')} "
-              f"{run['score']:>8.2f} +- {run['score_std']:<6.2f}{'' if run['passed'] else ' FAIL'}", flush=True)
+def cores():
+    return len(os.sched_getaffinity(0))
+
+
+def run_one(job):
+    """One seed's run in a worker: (seed, its figures without the learning curve)."""
+    env_id, config, seed, jobs = job
+    return seed, {**run_row(run_seed(env_id, config, seed)), "jobs": jobs}
+
+
+def runs_of(env_id, config, seeds, jobs):
+    """Yield each seed's row as its run ends: here one after another for jobs=1, else in `jobs`
+    fresh worker processes (spawned: no state of this process or of each other carries over)."""
+    tasks = [(env_id, config, seed, jobs) for seed in seeds]
+    if jobs == 1:
+        yield from map(run_one, tasks)
+        return
+    with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+        yield from pool.imap_unordered(run_one, tasks)
+
+
+def pass_line(what, passed, seeds):
+    failed = seeds - passed
+    return (f"{passed}/{seeds} {what}: {failed} failed, failure rate <= "
+            f"{100 * failure_upper_bound(failed, seeds):.1f}% (95% upper bound)")
+
+
+def bench_seeds(env_id, config, seeds, csv_path, jobs, storage=None, config_path=ppo.DEFAULT_CONFIG):
+    threshold = GRADER_THRESHOLDS[env_id]
+    jobs = min(jobs, len(seeds))
+    print(f"{env_id}: {len(seeds)} seeds, {jobs} training(s) at a time (wall times are measured so), "
+          f"target {TARGETS[env_id]:g}, grader's threshold > {threshold:g}; config {config}")
+    print(f"{'seed':>6} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
+    rows = {}
+    for seed, row in runs_of(env_id, config, seeds, jobs):
+        rows[seed] = row
+        verdict = " FAIL" if not row["grader_passed"] else "" if row["passed"] else " below the target"
+        print(f"{seed:>6} {row['train_s']:>8.1f} {row['steps_per_s']:>8.0f} "
+              f"{fmt(row['steps_to_target'], '>12d')} {fmt(row['seconds_to_target'], '>8.1f')} "
+              f"{row['score']:>8.2f} +- {row['score_std']:<6.2f}{verdict}  [{len(rows)}/{len(seeds)}]", flush=True)
         if csv_path:  # after every seed: an interrupted benchmark keeps the seeds it finished
-            write_csv(csv_path, [run_row(r) for r in runs])
+            write_csv(csv_path, [rows[s] for s in sorted(rows)])
+    runs = [rows[s] for s in seeds]
     s = summarize(runs)
-    print(f"median: train {s['train_s_median']:.1f} s, {s['steps_per_s_median']:.0f} steps/s, "
+    grader_passed = sum(r["grader_passed"] for r in runs)
+    print(pass_line(f"seeds > {threshold:g} (the grader's val check)", grader_passed, len(runs)))
+    print(pass_line(f"seeds >= {TARGETS[env_id]:g} (the handout's target)", s["passed"], len(runs)))
+    print(f"median: train {s['train_s_median']:.1f} s ({jobs} at a time), {s['steps_per_s_median']:.0f} steps/s, "
           f"target reached after {fmt(s['steps_to_target_median'], '.0f')} steps / "
           f"{fmt(s['seconds_to_target_median'], '.1f')} s; score median {s['score_median']:.2f}, "
-          f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}; {s['passed']}/{s['seeds']} seeds "
-          f">= {TARGETS[env_id]:g}")
+          f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}")
     if csv_path:
         print(f"rows written to {csv_path}")
     if storage:
         import record  # Optuna only when recording
         storage = record.DEFAULT_STORAGE if storage is True else storage
-        record.add_runs(env_id, storage, config, [run_row(r) for r in runs], "benchmark (bench_ppo.py)")
+        record.add_runs(env_id, storage, config, runs, "benchmark (bench_ppo.py)")
         print(f"recorded as one trial; tuning record now holds {record.write_record(storage, config_path)} trials")
 
 
@@ -82,18 +123,21 @@ def main(argv=None):
     parser.add_argument("--env", "--env_id", dest="env", default="CartPole-v0", choices=sorted(TARGETS),
                         help="env whose committed block is benchmarked")
     parser.add_argument("--config", default=ppo.DEFAULT_CONFIG,
-                        help="hyperparameters yaml (default: hyperparameters.yaml beside bench_ppo.py)")
+                        help="hyperparameters yaml (default: the project's hyperparameters.yaml)")
     parser.add_argument("--seeds", help="training seeds, e.g. 0-9 or 1,3,5 (default: the env's validation seeds, "
                         "which no tuning used: " + ", ".join(f"{env} {seeds}" for env, seeds in VALIDATION_SEEDS.items())
                         + ")")
     parser.add_argument("--csv", help="write the per-seed rows to this CSV file (default: print them only)")
+    parser.add_argument("--jobs", type=positive_int, default=cores(), metavar="N",
+                        help="seeds trained at once, one worker process each (default: one per core, "
+                             f"{cores()} here); scores do not depend on it, wall times do")
     parser.add_argument("--throughput", action="store_true",
                         help="measure training steps/s against the env-only rate instead")
     parser.add_argument("--iterations", type=positive_int, default=8, help="iterations per throughput run")
     parser.add_argument("--repeats", type=positive_int, default=3, help="throughput repeats (median)")
     parser.add_argument("--record", nargs="?", const=True, metavar="STORAGE",
                         help="add the seeds' runs to the Optuna study as one trial, in STORAGE if given, "
-                             "else in tune.db (default: not recorded)")
+                             "else in answers/tune.db (default: not recorded)")
     args = parser.parse_args(argv)
     try:
         config = block_config(args.env, args.config)
@@ -103,7 +147,7 @@ def main(argv=None):
     if args.throughput:
         bench_throughput(args.env, config, args.iterations, args.repeats)
     else:
-        bench_seeds(args.env, config, seeds, args.csv, args.record, args.config)
+        bench_seeds(args.env, config, seeds, args.csv, args.jobs, args.record, args.config)
     return 0
 
 
