@@ -22,8 +22,6 @@ from common import read_csv, write_csv
 
 ROOT = os.path.dirname(os.path.abspath(__file__))  # the project's folder
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
-# Columns of the training log that measure the machine, not the run: left out of fingerprints.
-TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")
 
 
 TRAIN_DEFAULTS = {name: parameter.default for name, parameter in inspect.signature(ppo.train).parameters.items()}
@@ -169,7 +167,7 @@ def ppo_fingerprint(env_id="CartPole-v0", iterations=4, seed=0):
     for name, tensor in policy.state_dict().items():
         digest.update(name.encode() + tensor.numpy().tobytes())
     for metrics in policy.history:
-        digest.update(repr({k: v for k, v in metrics.items() if k not in TIMING_COLUMNS}).encode())
+        digest.update(repr({k: v for k, v in metrics.items() if k not in ppo.TIMING_COLUMNS}).encode())
     return digest.hexdigest()[:16]
 
 

@@ -6,7 +6,9 @@ Train with an env's block of hyperparameters.yaml, evaluate a saved model, or re
     python ppo.py --env LunarLander-v2 --lr 1e-3    # any flag overrides one value of the block
     python ppo.py --env LunarLander-v2 --eval       # 100 fresh episodes, PASS/FAIL vs the target
 
-The training loop reads top to bottom: collect num_steps x num_envs transitions -> bootstrap
+The file reads in the order a student meets it, in six sections: 1. the loss and GAE, 2. the
+rollout and update stages, 3. `train`, 4. evaluation and `val`, 5. save and load, 6. the command
+line. `train`'s loop reads top to bottom: collect num_steps x num_envs transitions -> bootstrap
 the last state -> GAE -> flatten -> update_epochs passes over shuffled minibatches.
 """
 import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and torch load)
@@ -39,7 +41,13 @@ DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hyper
 DEFAULT_OUT = "learned_policy"  # the handout's folder of <env>/model.pt, relative to the working directory
 RESULTS_KEY = "tuning_record"  # top-level key of hyperparameters.yaml that is not an env block
 EVAL_STREAM = 1  # the in-training evaluation's generator is seeded with [seed, EVAL_STREAM]
+# Columns of the training log that measure the machine, not the run. They go to TIMINGS_FILE, which
+# git does not track, so that a retraining that reproduces a run leaves the committed files unchanged.
+TIMING_COLUMNS = ("steps_per_s", "collect_s", "update_s", "eval_s", "wall_s")
+TIMINGS_FILE = "timings.csv"
 
+
+# --- 1. The loss and GAE (handout 2.3, 2.4) ---------------------------------------------------
 
 def compute_gae_returns(rewards, values, dones, gamma, gae_lambda):
     """Generalized Advantage Estimation, then returns = advantages + values.
@@ -101,53 +109,7 @@ def ppo_loss(agent, states, actions, advantages, logprobs, returns,
                           clip_ratio, ent_coef, vf_coef)["loss"]
 
 
-class Adam:
-    """Adam (Kingma and Ba, 2015), with eps added outside the square root as torch.optim.Adam does.
-
-    m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;
-    theta <- theta - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)
-
-    Written out because the first torch.optim optimizer a process builds imports torch._dynamo,
-    about 2 s of every training's start-up on these machines. The parameters and their gradients
-    become views into one flat tensor each, so that a step and the gradient-norm clip are a few
-    operations on all parameters at once instead of a few per layer (the network is small enough
-    that the per-operation cost is what counts).
-    """
-
-    def __init__(self, params, lr, betas=(0.9, 0.999), eps=1e-8):
-        self.params = list(params)
-        self.lr, self.betas, self.eps, self.t = lr, betas, eps, 0
-        self.flat = torch.cat([p.detach().reshape(-1) for p in self.params])
-        self.grad = torch.zeros_like(self.flat)
-        offset = 0
-        for p in self.params:
-            view = slice(offset, offset + p.numel())
-            p.data = self.flat[view].view_as(p)
-            # backward adds into an existing .grad in place, so these stay views of self.grad.
-            p.grad = self.grad[view].view_as(p)
-            offset += p.numel()
-        self.m, self.v = torch.zeros_like(self.flat), torch.zeros_like(self.flat)
-
-    def zero_grad(self):
-        self.grad.zero_()
-
-    @torch.no_grad()
-    def clip_grad_norm(self, max_norm):
-        """Scale the gradient to a norm of at most max_norm, as torch.nn.utils.clip_grad_norm_
-        does (its 1e-6 included); returns the norm before clipping."""
-        norm = self.grad.norm()
-        self.grad.mul_(torch.clamp(max_norm / (norm + 1e-6), max=1.0))
-        return norm
-
-    @torch.no_grad()
-    def step(self):
-        self.t += 1
-        b1, b2 = self.betas
-        bias1, bias2 = 1 - b1**self.t, 1 - b2**self.t
-        self.m.mul_(b1).add_(self.grad, alpha=1 - b1)
-        self.v.mul_(b2).addcmul_(self.grad, self.grad, value=1 - b2)
-        self.flat.addcdiv_(self.m, (self.v / bias2).sqrt_().add_(self.eps), value=-self.lr / bias1)
-
+# --- 2. The rollout and update stages (handout 2.5) -------------------------------------------
 
 def make_env(env_id, **kwargs):
     """A thunk that builds one env, for gym.vector.SyncVectorEnv."""
@@ -179,33 +141,11 @@ def make_policy(env, hidden_sizes=(64, 64), obs_norm=False, init_log_std=0.0):
                                  init_log_std, act_space.low, act_space.high)
 
 
-def space_sizes(observation_space, action_space):
-    """(state size, number of actions or action dimensions, discrete?) of an env's spaces,
-    in the form of `ActorCritic.sizes()`."""
-    discrete = isinstance(action_space, gym.spaces.Discrete)
-    actions = int(action_space.n) if discrete else int(np.prod(action_space.shape))
-    return int(np.prod(observation_space.shape)), actions, discrete
-
-
-def sizes_text(state_size, actions, discrete):
-    return f"a state of size {state_size} and {actions} {'discrete actions' if discrete else 'action dimensions'}"
-
-
-def check_fits(model, env, what="the model"):
-    """ValueError naming both shapes if `model` was made for other spaces than `env`'s."""
-    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
-        return  # a policy of someone else's making: nothing to read its sizes from
-    wanted = space_sizes(env.observation_space, env.action_space)
-    if model.sizes() != wanted:
-        name = env.spec.id if env.spec is not None else "the env"
-        raise ValueError(f"{what} is a policy for {sizes_text(*model.sizes())}, while {name} has "
-                         f"{sizes_text(*wanted)}: it was trained on another env")
-
-
-def explained_variance(predicted, target):
-    """1 - Var(target - predicted) / Var(target); 1 is perfect, 0 is no better than a constant."""
-    var_target = target.var()
-    return float("nan") if var_target == 0 else float(1 - (target - predicted).var() / var_target)
+def seed_everything(seed):
+    """Seed Python's, NumPy's and torch's global generators."""
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
 
 
 class RolloutBuffer:
@@ -298,6 +238,54 @@ def collect_rollout(policy, envs, next_obs, buffer, episodes, gamma, reward_scal
     return next_obs
 
 
+class Adam:
+    """Adam (Kingma and Ba, 2015), with eps added outside the square root as torch.optim.Adam does.
+
+    m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;
+    theta <- theta - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)
+
+    Written out because the first torch.optim optimizer a process builds imports torch._dynamo,
+    about 2 s of every training's start-up on these machines. The parameters and their gradients
+    become views into one flat tensor each, so that a step and the gradient-norm clip are a few
+    operations on all parameters at once instead of a few per layer (the network is small enough
+    that the per-operation cost is what counts).
+    """
+
+    def __init__(self, params, lr, betas=(0.9, 0.999), eps=1e-8):
+        self.params = list(params)
+        self.lr, self.betas, self.eps, self.t = lr, betas, eps, 0
+        self.flat = torch.cat([p.detach().reshape(-1) for p in self.params])
+        self.grad = torch.zeros_like(self.flat)
+        offset = 0
+        for p in self.params:
+            view = slice(offset, offset + p.numel())
+            p.data = self.flat[view].view_as(p)
+            # backward adds into an existing .grad in place, so these stay views of self.grad.
+            p.grad = self.grad[view].view_as(p)
+            offset += p.numel()
+        self.m, self.v = torch.zeros_like(self.flat), torch.zeros_like(self.flat)
+
+    def zero_grad(self):
+        self.grad.zero_()
+
+    @torch.no_grad()
+    def clip_grad_norm(self, max_norm):
+        """Scale the gradient to a norm of at most max_norm, as torch.nn.utils.clip_grad_norm_
+        does (its 1e-6 included); returns the norm before clipping."""
+        norm = self.grad.norm()
+        self.grad.mul_(torch.clamp(max_norm / (norm + 1e-6), max=1.0))
+        return norm
+
+    @torch.no_grad()
+    def step(self):
+        self.t += 1
+        b1, b2 = self.betas
+        bias1, bias2 = 1 - b1**self.t, 1 - b2**self.t
+        self.m.mul_(b1).add_(self.grad, alpha=1 - b1)
+        self.v.mul_(b2).addcmul_(self.grad, self.grad, value=1 - b2)
+        self.flat.addcdiv_(self.m, (self.v / bias2).sqrt_().add_(self.eps), value=-self.lr / bias1)
+
+
 def update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_ratio, ent_coef,
                   vf_coef, max_grad_norm, norm_adv=True, target_kl=None):
     """update_epochs passes of Adam steps on ppo_loss over shuffled minibatches of `batch`
@@ -325,6 +313,14 @@ def update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_
     # One reduction per iteration: a .item() per minibatch would wait on every step.
     return {name: torch.stack(values).mean().item() for name, values in stats.items() if name != "loss"}
 
+
+def explained_variance(predicted, target):
+    """1 - Var(target - predicted) / Var(target); 1 is perfect, 0 is no better than a constant."""
+    var_target = target.var()
+    return float("nan") if var_target == 0 else float(1 - (target - predicted).var() / var_target)
+
+
+# --- 3. train: the loop over both stages (handout 2.5, 2.6) -----------------------------------
 
 def train(
     env_id="CartPole-v0",
@@ -504,12 +500,7 @@ def selected_iteration(history):
     return history[int(np.nanargmax(scores))]["iteration"]
 
 
-def seed_everything(seed):
-    """Seed Python's, NumPy's and torch's global generators."""
-    random.seed(seed)
-    np.random.seed(seed)
-    torch.manual_seed(seed)
-
+# --- 4. Evaluation and val --------------------------------------------------------------------
 
 Episodes = collections.namedtuple("Episodes", "totals lengths timed_out last_rewards")
 
@@ -585,6 +576,39 @@ class Evaluator:
             env.close()
 
 
+def val(model, env, num_ep=100):
+    """Average total reward of `model` over num_ep episodes of `env`.
+
+    ValueError, naming both shapes, if the model was made for another env's spaces.
+    """
+    check_fits(model, env)
+    # The starter's val: one env, each episode reset with a seed drawn from np.random.
+    return float(np.mean([run_episodes(model, [env], [np.random.randint(2**30)]).totals[0]
+                          for _ in range(num_ep)]))
+
+
+def evaluate(model, env_id, episodes, seed):
+    """Episodes of `model` on `episodes` plain envs of env_id, repeatable from `seed`: it draws the
+    reset seeds and seeds torch's generator, which samples the actions."""
+    envs = [gym.make(env_id) for _ in range(episodes)]
+    seeds = np.random.default_rng(seed).integers(2**31, size=episodes)
+    torch.manual_seed(seed)
+    result = run_episodes(model, envs, seeds)
+    for env in envs:
+        env.close()
+    return result
+
+
+def evaluation_summary(env_id, totals):
+    """'mean +- std, min' and PASS/FAIL against the handout's target."""
+    target = TARGETS.get(env_id)
+    verdict = "" if target is None else (" PASS" if totals.mean() >= target else " FAIL") + f" (target {target:g})"
+    return (f"{env_id}: {totals.mean():.2f} +- {totals.std():.2f} over {len(totals)} episodes, "
+            f"min {totals.min():.2f}{verdict}")
+
+
+# --- 5. Save and load: models, run files, hyperparameters.yaml --------------------------------
+
 def save_model(policy, path):
     """torch.save the whole module (eval mode) to a temporary file, then rename it."""
     mode = policy.training
@@ -602,24 +626,38 @@ def save_model(policy, path):
 
 
 def save_run(policy, history, folder, env_id):
-    """The RUN_FILES of one training run."""
+    """The RUN_FILES of one training run, and its wall-clock columns in TIMINGS_FILE beside them."""
     model_file, metrics_file, curve_file = (os.path.join(folder, name) for name in RUN_FILES)
     save_model(policy, model_file)
-    write_csv(metrics_file, history)
+    write_csv(metrics_file, [{k: v for k, v in m.items() if k not in TIMING_COLUMNS} for m in history])
+    write_csv(os.path.join(folder, TIMINGS_FILE),
+              [{"iteration": m["iteration"], **{k: m[k] for k in TIMING_COLUMNS}} for m in history])
     plot_curve([m["mean_return"] for m in history], curve_file,
                title=f"PPO on {env_id}", xlabel="training iteration",
                ylabel="mean return (last 100 episodes)", target=TARGETS.get(env_id))
 
 
-def val(model, env, num_ep=100):
-    """Average total reward of `model` over num_ep episodes of `env`.
+def space_sizes(observation_space, action_space):
+    """(state size, number of actions or action dimensions, discrete?) of an env's spaces,
+    in the form of `ActorCritic.sizes()`."""
+    discrete = isinstance(action_space, gym.spaces.Discrete)
+    actions = int(action_space.n) if discrete else int(np.prod(action_space.shape))
+    return int(np.prod(observation_space.shape)), actions, discrete
 
-    ValueError, naming both shapes, if the model was made for another env's spaces.
-    """
-    check_fits(model, env)
-    # The starter's val: one env, each episode reset with a seed drawn from np.random.
-    return float(np.mean([run_episodes(model, [env], [np.random.randint(2**30)]).totals[0]
-                          for _ in range(num_ep)]))
+
+def sizes_text(state_size, actions, discrete):
+    return f"a state of size {state_size} and {actions} {'discrete actions' if discrete else 'action dimensions'}"
+
+
+def check_fits(model, env, what="the model"):
+    """ValueError naming both shapes if `model` was made for other spaces than `env`'s."""
+    if not isinstance(model, (ActorCritic, ContinuousActorCritic)):
+        return  # a policy of someone else's making: nothing to read its sizes from
+    wanted = space_sizes(env.observation_space, env.action_space)
+    if model.sizes() != wanted:
+        name = env.spec.id if env.spec is not None else "the env"
+        raise ValueError(f"{what} is a policy for {sizes_text(*model.sizes())}, while {name} has "
+                         f"{sizes_text(*wanted)}: it was trained on another env")
 
 
 def load_model(path, env_id=None):
@@ -661,7 +699,32 @@ def load_model(path, env_id=None):
     return model
 
 
-# --- hyperparameters.yaml and the command line ------------------------------------------------
+def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
+    """The `train` keyword arguments of env_id's block; ValueError with advice if unusable."""
+    # Only someone reading the default file can be helped by pointing --config elsewhere.
+    elsewhere = " or pass --config with another file" if os.path.abspath(path) == DEFAULT_CONFIG else ""
+    try:
+        with open(path) as f:
+            config = yaml.safe_load(f)
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        where = getattr(exc, "problem_mark", None)
+        line = f" at line {where.line + 1}" if where else ""
+        raise ValueError(f"{path} is not valid YAML{line}; fix the file{elsewhere}") from None
+    if not isinstance(config, dict) or not isinstance(config.get(env_id), dict):
+        blocks = sorted(k for k in (config or {}) if k != RESULTS_KEY) if isinstance(config, dict) else []
+        raise ValueError(f"{path} has no block for {env_id} (it has: {', '.join(blocks) or 'none'}); "
+                         f"add one{elsewhere}")
+    block = dict(config[env_id])
+    unknown = sorted(set(block) - set(HYPERPARAMETERS))
+    if unknown:
+        raise ValueError(f"{path}, block {env_id}: unknown hyperparameter(s) {', '.join(unknown)}; "
+                         f"known: {', '.join(HYPERPARAMETERS)}")
+    return block
+
+
+# --- 6. The command line ----------------------------------------------------------------------
 
 def _bool(text):
     if text.lower() in ("1", "true", "yes", "on"):
@@ -713,39 +776,6 @@ HYPERPARAMETERS = {
 assert set(HYPERPARAMETERS) <= set(inspect.signature(train).parameters)
 
 
-def load_hyperparameters(env_id, path=DEFAULT_CONFIG):
-    """The `train` keyword arguments of env_id's block; ValueError with advice if unusable."""
-    # Only someone reading the default file can be helped by pointing --config elsewhere.
-    elsewhere = " or pass --config with another file" if os.path.abspath(path) == DEFAULT_CONFIG else ""
-    try:
-        with open(path) as f:
-            config = yaml.safe_load(f)
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        where = getattr(exc, "problem_mark", None)
-        line = f" at line {where.line + 1}" if where else ""
-        raise ValueError(f"{path} is not valid YAML{line}; fix the file{elsewhere}") from None
-    if not isinstance(config, dict) or not isinstance(config.get(env_id), dict):
-        blocks = sorted(k for k in (config or {}) if k != RESULTS_KEY) if isinstance(config, dict) else []
-        raise ValueError(f"{path} has no block for {env_id} (it has: {', '.join(blocks) or 'none'}); "
-                         f"add one{elsewhere}")
-    block = dict(config[env_id])
-    unknown = sorted(set(block) - set(HYPERPARAMETERS))
-    if unknown:
-        raise ValueError(f"{path}, block {env_id}: unknown hyperparameter(s) {', '.join(unknown)}; "
-                         f"known: {', '.join(HYPERPARAMETERS)}")
-    return block
-
-
-def evaluation_summary(env_id, totals):
-    """'mean +- std, min' and PASS/FAIL against the handout's target."""
-    target = TARGETS.get(env_id)
-    verdict = "" if target is None else (" PASS" if totals.mean() >= target else " FAIL") + f" (target {target:g})"
-    return (f"{env_id}: {totals.mean():.2f} +- {totals.std():.2f} over {len(totals)} episodes, "
-            f"min {totals.min():.2f}{verdict}")
-
-
 def block_values(env_id, config):
     """(heading, {flag: what it overrides}) for --help: each flag's value in env_id's block, or
     train's default where the block leaves it out."""
@@ -791,18 +821,6 @@ def parse_args(argv):
         group.add_argument(f"--{name}", type=kind, default=argparse.SUPPRESS,
                            help=f"{help_text} ({now[name]})".replace("%", "%%"))
     return parser.parse_args(argv)
-
-
-def evaluate(model, env_id, episodes, seed):
-    """Episodes of `model` on `episodes` plain envs of env_id, repeatable from `seed`: it draws the
-    reset seeds and seeds torch's generator, which samples the actions."""
-    envs = [gym.make(env_id) for _ in range(episodes)]
-    seeds = np.random.default_rng(seed).integers(2**31, size=episodes)
-    torch.manual_seed(seed)
-    result = run_episodes(model, envs, seeds)
-    for env in envs:
-        env.close()
-    return result
 
 
 def training_command(args):

@@ -22,6 +22,7 @@ import torch
 import yaml
 
 import ppo
+from common import read_csv
 from models import ActorCritic, ContinuousActorCritic
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -534,7 +535,12 @@ def test_saved_model_loads_with_plain_torch_load(tmp_path):
     policy = ppo.train(env_id="Reacher-v4", epochs=1, num_envs=2, num_steps=16, minibatch_size=16,
                        obs_norm=True, seed=3, save_dir=str(tmp_path), progress=False)
     path = tmp_path / "Reacher-v4" / "model.pt"
-    assert {p.name for p in (tmp_path / "Reacher-v4").iterdir()} == {"model.pt", "metrics.csv", "learning_curve.png"}
+    assert {p.name for p in (tmp_path / "Reacher-v4").iterdir()} == {"model.pt", "metrics.csv", "learning_curve.png",
+                                                                    "timings.csv"}
+    # The committed log holds what a seed determines; the machine's wall-clock columns go apart.
+    logged = read_csv(tmp_path / "Reacher-v4" / "metrics.csv")[0]
+    assert "wall_s" not in logged and "env_steps" in logged
+    assert set(read_csv(tmp_path / "Reacher-v4" / "timings.csv")[0]) == {"iteration", *ppo.TIMING_COLUMNS}
     code = ("import torch, gymnasium as gym, models, ppo; m = torch.load(r'%s'); "
             "print(ppo.val(m, gym.make('Reacher-v4'), num_ep=2))" % path)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
