@@ -314,6 +314,24 @@ def update_policy(policy, optimizer, batch, update_epochs, minibatch_size, clip_
     return {name: torch.stack(values).mean().item() for name, values in stats.items() if name != "loss"}
 
 
+Stages = collections.namedtuple("Stages", "envs policy optimizer buffer episodes reward_scaler")
+
+
+def make_stages(env_id, num_envs, num_steps, lr, gamma, hidden_sizes=(64, 64), obs_norm=False,
+                init_log_std=0.0, reward_scale=False):
+    """What `train`'s two stages work on, as `train` builds it (after seeding: the policy's
+    initial weights are torch's first draws): the vector env, the policy, its optimizer, the
+    rollout buffer, the episode tracker and the reward scaler (None without reward_scale)."""
+    envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
+    policy = make_policy(envs, tuple(hidden_sizes), obs_norm, init_log_std)
+    optimizer = Adam(policy.parameters(), lr=lr, eps=1e-5)
+    buffer = RolloutBuffer(num_steps, num_envs, envs.single_observation_space.shape,
+                           envs.single_action_space.shape,
+                           isinstance(envs.single_action_space, gym.spaces.Discrete))
+    return Stages(envs, policy, optimizer, buffer, EpisodeTracker(num_envs),
+                  RewardScaler(num_envs, gamma) if reward_scale else None)
+
+
 def explained_variance(predicted, target):
     """1 - Var(target - predicted) / Var(target); 1 is perfect, 0 is no better than a constant."""
     var_target = target.var()
@@ -406,14 +424,8 @@ def train(
     seed_everything(seed)
     torch.set_num_threads(num_threads)
 
-    envs = gym.vector.SyncVectorEnv([make_env(env_id) for _ in range(num_envs)])
-    policy = make_policy(envs, tuple(hidden_sizes), obs_norm, init_log_std)
-    optimizer = Adam(policy.parameters(), lr=lr, eps=1e-5)
-    buffer = RolloutBuffer(num_steps, num_envs, envs.single_observation_space.shape,
-                           envs.single_action_space.shape,
-                           isinstance(envs.single_action_space, gym.spaces.Discrete))
-    episodes = EpisodeTracker(num_envs)
-    reward_scaler = RewardScaler(num_envs, gamma) if reward_scale else None
+    envs, policy, optimizer, buffer, episodes, reward_scaler = make_stages(
+        env_id, num_envs, num_steps, lr, gamma, hidden_sizes, obs_norm, init_log_std, reward_scale)
     evaluator = Evaluator(env_id, eval_episodes, seed) if eval_every else None
     eval_from = TARGETS.get(env_id, -np.inf) if eval_from is None else eval_from
     best_score, best_state = -np.inf, None

@@ -75,19 +75,16 @@ def breakdown(env_id):
     config = full_block(env_id)
     torch.set_num_threads(1)  # as ppo.train runs
     torch.manual_seed(0)
-    num_envs, minibatch = config["num_envs"], config["minibatch_size"]
-    envs = gym.vector.SyncVectorEnv([ppo.make_env(env_id) for _ in range(num_envs)])
-    policy = ppo.make_policy(envs, tuple(config["hidden_sizes"]), config["obs_norm"],
-                             config["init_log_std"])
-    optimizer = ppo.Adam(policy.parameters(), lr=1e-3, eps=1e-5)
+    num_envs, num_steps, minibatch = config["num_envs"], config["num_steps"], config["minibatch_size"]
+    envs, policy, optimizer, buffer, episodes, reward_scaler = ppo.make_stages(
+        env_id, num_envs, num_steps, config["lr"], config["gamma"], config["hidden_sizes"], config["obs_norm"],
+        config["init_log_std"], config["reward_scale"])
     discrete = isinstance(envs.single_action_space, gym.spaces.Discrete)
     obs_shape, act_shape = envs.single_observation_space.shape, envs.single_action_space.shape
-    buffer = ppo.RolloutBuffer(64, num_envs, obs_shape, act_shape, discrete)
-    episodes = ppo.EpisodeTracker(num_envs)
     next_obs, _ = envs.reset(seed=0)
     costs = {}
 
-    # Collection: a 64-step rollout, its envs.step timed from inside.
+    # Collection: one rollout of the block's length, its envs.step timed from inside.
     env_seconds = [0.0]
     step = envs.step
 
@@ -102,8 +99,8 @@ def breakdown(env_id):
     for _ in range(LOOPS):
         env_seconds[0] = 0.0
         start = time.perf_counter()
-        next_obs = ppo.collect_rollout(policy, envs, next_obs, buffer, episodes, config["gamma"])
-        rollouts.append(((time.perf_counter() - start) / 64 * 1e6, env_seconds[0] / 64 * 1e6))
+        next_obs = ppo.collect_rollout(policy, envs, next_obs, buffer, episodes, config["gamma"], reward_scaler)
+        rollouts.append(((time.perf_counter() - start) / num_steps * 1e6, env_seconds[0] / num_steps * 1e6))
     envs.step = step
     costs["collection step"] = statistics.median(r[0] for r in rollouts)
     costs["  envs.step (the simulator)"] = statistics.median(r[1] for r in rollouts)
@@ -121,7 +118,7 @@ def breakdown(env_id):
         - costs["  buffer stores"])
 
     # Update: one minibatch of the block's size from a batch of random states.
-    batch_size = config["num_steps"] * num_envs
+    batch_size = num_steps * num_envs
     batch = {"states": torch.randn((batch_size,) + obs_shape),
              "actions": (torch.randint(0, envs.single_action_space.n, (batch_size,)) if discrete
                          else torch.randn((batch_size,) + act_shape)),
@@ -167,7 +164,7 @@ def breakdown(env_id):
     return costs
 
 
-BREAKDOWN_CHILD = "import bench_levers, json; print(json.dumps(bench_levers.breakdown({env!r})))"
+BREAKDOWN_CHILD = "from tools import bench_levers; import json; print(json.dumps(bench_levers.breakdown({env!r})))"
 
 
 def print_breakdown(env_id):
