@@ -91,12 +91,6 @@ class ObservationNormalizer(RunningMeanStd):
         self.mean32.copy_(self.mean)
         self.std32.copy_(torch.sqrt(self.var + self.eps))
 
-    def __setstate__(self, state):
-        super().__setstate__(state)
-        if "mean32" not in self._buffers:  # a model saved before the float32 copies existed
-            self.register_buffer("mean32", self.mean.float())
-            self.register_buffer("std32", torch.sqrt(self.var + self.eps).float())
-
     def forward(self, x):
         return torch.clamp((x - self.mean32) / self.std32, -self.clip, self.clip)
 

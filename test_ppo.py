@@ -231,17 +231,6 @@ def test_observation_normalizer_matches_numpy():
     assert torch.equal(fresh.obs_norm(torch.tensor(x, dtype=torch.float32)), normalised)
 
 
-def test_a_normaliser_saved_without_its_float32_copies_still_loads():
-    from models import ObservationNormalizer
-    norm = ObservationNormalizer((3,))
-    norm.update(torch.tensor([[1.0, 2.0, 3.0], [3.0, 2.0, 0.0]]))
-    x = torch.tensor([[0.5, 1.0, -1.0]])
-    expected = norm(x)
-    del norm._buffers["mean32"], norm._buffers["std32"]  # as models saved before them were
-    restored = pickle.loads(pickle.dumps(norm))
-    torch.testing.assert_close(restored(x), expected)
-
-
 def test_endings_summary_counts_time_limits_landings_and_crashes():
     episodes = ppo.Episodes(np.zeros(4), np.ones(4), np.array([True, False, False, False]),
                             np.array([100.0, 100.0, -100.0, 3.0]))
