@@ -37,10 +37,15 @@ NPG_SEEDS = "0-19"
 # figures are the candidate runs, in CANDIDATES, whose block is the final one.
 VALIDATION_CSV = "answers/bench/{env}__validation.csv"
 CANDIDATES = "answers/bench/candidates"
+# CartPole's failure rate on fresh seeds is a few percent, so its candidates run on 100 tuning seeds
+# beside the two failing seeds of earlier runs (100, a tuning seed, and 52009, from issue 18).
+CARTPOLE_TUNING = "100,52009,5000-5099"
 # The candidate blocks tried on tuning seeds: name -> (env, seeds) of CANDIDATES/<name>.yaml and .csv.
 CANDIDATE_RUNS = {
     "cp_a": ("CartPole-v0", "100-109"), "cp_b": ("CartPole-v0", "100-109"), "cp_c": ("CartPole-v0", "100-109"),
     "cp_d": ("CartPole-v0", "100-109"), "cp_e": ("CartPole-v0", "100-109"),
+    "cp_f": ("CartPole-v0", CARTPOLE_TUNING), "cp_g": ("CartPole-v0", CARTPOLE_TUNING),
+    "cp_h": ("CartPole-v0", CARTPOLE_TUNING),
     "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_c": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_d": ("LunarLander-v2", "100,108,2,3,5,6"), "ll_e": ("LunarLander-v2", "100,108,2,3,5,6"),
