@@ -1,28 +1,11 @@
 """Pin the CPU code paths of NumPy, OpenBLAS, MKL and PyTorch, so that a seed means one result.
 
 The same seed trains different weights on two CPUs when the numerical libraries dispatch
-different kernels there (AVX-512 on one, AVX2 on the other), because the kernels round
-differently; a 1e-8 difference in the first update grows into another training run. Each library
-picks its kernels from an environment variable read when it first initialises, so this module
-sets them before numpy or torch are imported. Every entry point imports it first:
-`npg_utils`, `train_npg`, `models`, `ppo` and the scripts.
-
-| variable                 | library                     | pinned to                              |
-|--------------------------|-----------------------------|----------------------------------------|
-| ATEN_CPU_CAPABILITY      | PyTorch's own CPU kernels   | avx2                                   |
-| MKL_CBWR                 | MKL (torch's matrix product)| COMPATIBLE: the one branch MKL keeps   |
-|                          |                             | identical on Intel and AMD CPUs        |
-| OPENBLAS_CORETYPE        | OpenBLAS (NumPy's BLAS)     | Haswell (AVX2 + FMA kernels)           |
-| NPY_DISABLE_CPU_FEATURES | NumPy's SIMD loops          | every AVX-512 group off, AVX2 stays on |
-
-Outside settings of these variables are overridden: that is the point. The pins need an x86-64
-CPU with AVX2 and FMA (every x86-64 CPU since 2013-2015); elsewhere nothing is pinned and a
-one-line warning says results may differ by machine. `CPU_PIN=off` turns the pins off, and
-`CPU_PIN=ATEN_CPU_CAPABILITY,MKL_CBWR` keeps only the named ones (for measuring what each
-costs: `python -m tools.bench_pins`).
-
-A process that imported numpy or torch before this module keeps the kernels they already chose;
-the module then warns, once, if those differ from the pinned ones.
+different kernels there; each library picks them from an environment variable read when it
+first initialises, so this module sets those variables (PINS) before numpy or torch are
+imported. Every entry point imports it first. docs/reproducibility.md says what each pin selects,
+why, what was checked where, and how `CPU_PIN=off` or `CPU_PIN=NAME,...` turns pins off for
+measuring them (`python -m tools.bench_pins`).
 """
 import os
 import platform

@@ -22,14 +22,16 @@ LOCAL_BUDGET_S = 12 * 60
 EVAL_SEED = 2025  # seed of the evaluation episodes of `ppo.py --eval`, the GIFs and the submission checks
 RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a PPO training writes to <out>/<env>/
 
-# Training seeds. The blocks were chosen on TUNING_SEEDS and 100-114 (tune.py and the sweeps use
-# the first three, TRIAL_SEEDS; the candidate runs of CANDIDATES used 0-9 and 100-114);
-# VALIDATION_SEEDS were fixed before any run on them and measure a final block only.
-# LunarLander's first final block failed on seed 1000 of 1000-1019; its block then changed, so its
-# validation moved to 2000-2019, a range fixed before the new block ran on it. Its block changed
-# again (eval_every 8, for speed), and its validation moved again, to 3000-3019, fixed the same way.
+# Training seeds. The blocks were chosen on TUNING_SEEDS, 100-114 and CARTPOLE_TUNING (tune.py and
+# the sweeps use the first three, TRIAL_SEEDS; the candidate runs of CANDIDATE_RUNS name theirs);
+# VALIDATION_SEEDS were fixed before any run on them and measure a final block only. The history:
+# LunarLander's first final block failed on seed 1000 of 1000-1019, so its block changed and its
+# validation moved to 2000-2019; after its next change (eval_every 8) it moved to 3000-3019. Issue
+# 18 asked for a pass rate a grader's one fresh seed can rely on, measured on 100 seeds: every env
+# then moved to 860000 and up (100 seeds for the two envs the grader retrains, 20 for Reacher-v4),
+# a range no run, tuning or issue had used, fixed in a commit before any run on it.
 TUNING_SEEDS = "0-9"
-VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "3000-3019", "Reacher-v4": "1000-1019"}
+VALIDATION_SEEDS = {"CartPole-v0": "860000-860099", "LunarLander-v2": "860000-860099", "Reacher-v4": "860000-860019"}
 TRIAL_SEEDS = "0-2"
 NPG_SEEDS = "0-19"
 

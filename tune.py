@@ -6,18 +6,11 @@
     python tune.py --write_record                                      # storage -> yaml record
 
 Every trial, searched or given with --try, lands in the Optuna storage (default: the SQLite
-file tune.db here; nothing to install or start). Workers on one machine or many share a study
-by pointing --storage at one URL: sqlite:///tune.db locally, or
-postgresql+psycopg2://user:pass@host:port/db (python -m tools.study_server starts such a server) or
-mysql+pymysql://user:pass@host/db for a cluster. When a worker finishes, the record of every
-trial (config, what it changed from the block, score over seeds, training time, worker) is
-rewritten under the `tuning_record` key of hyperparameters.yaml by record.py; the env blocks
-above it are untouched.
-
-A running trial sends a heartbeat every --heartbeat seconds. When a worker dies (its machine
-is switched off, the process is killed), its trial stops beating; the next worker to start a
-trial after --grace_period marks it failed and runs its configuration again. The record keeps
-the failed trial, with no score.
+file answers/tune.db; nothing to install or start), and when a worker finishes, record.py
+rewrites the `tuning_record` key of hyperparameters.yaml from the whole study; the env blocks
+above it are untouched. Workers on one machine or many share a study through one --storage URL;
+docs/tuning.md says how, and how a dead worker's trial is found (--heartbeat, --grace_period)
+and run again.
 
 A trial's objective is the mean over --seeds training seeds of the evaluation score (100 fresh
 episodes); its training time is recorded beside it. A trial whose first seed's learning curve

@@ -4,20 +4,12 @@
     python -m tools.make_submit --check           # unpack it into an empty folder, run the grader's calls there
     python -m tools.make_submit --check --quick   # the same without the grader's two trainings
 
-The zip is made from the HEAD commit, not from the work tree: a listed file with uncommitted
-changes goes in as committed (a note names it), and an untracked file never goes in. It holds
-the handout's files, answers/answers.pdf at its root as answers.pdf, and every module of this
-project that those files import, directly or through each other (found by parsing their
-imports), so the zip works on its own. Logs, caches and the tuning database stay out.
-
---check runs each check in a fresh Python process whose current folder, and only project
-folder on sys.path, is the unpacked zip, so every import comes from the zip. Checks: the
-listed files are there; the handout's modules import; each yaml block binds to ppo.train; the
-NPG functions on random inputs (shapes, probabilities summing to 1, a symmetric PSD Fisher
-matrix, eta > 0); expert_theta.npy over 100 episodes; each committed model.pt loaded with
-torch.load and scored with val; and, without --quick, the grader's own run for CartPole-v0
-and LunarLander-v2, train(env_id=env_id, **hyps[env_id]) then val(model, make_env(env_id)(),
-100), timed against its 20-minute timeout. It ends with one table and exits 1 if a check fails.
+The zip is made from the HEAD commit, not from the work tree. It holds the handout's files,
+answers/answers.pdf at its root as answers.pdf, and every module of this project that those files
+import, directly or through each other, so it works on its own. --check runs the grader's calls
+on the unpacked zip, each in a fresh process whose only project folder is the zip's, and ends
+with one table (exit 1 if a check fails). docs/submission.md lists the checks and what a passing
+one shows.
 """
 import argparse
 import ast
