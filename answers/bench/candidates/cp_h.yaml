@@ -1,8 +1,8 @@
 CartPole-v0:
   epochs: 150
   num_envs: 16
-  gamma: 0.995
-  gae_lambda: 0.98
+  gamma: 0.98
+  gae_lambda: 0.8
   lr: 0.001
   num_steps: 64
   minibatch_size: 512
@@ -19,4 +19,3 @@ CartPole-v0:
   eval_every: 5
   stop_score: 199.5
   confirm_stop: true
-  target_kl: 0.02
