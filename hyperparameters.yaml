@@ -47,7 +47,7 @@ LunarLander-v2:
 Reacher-v4:
   epochs: 150            # budget (1.2M steps)
   num_envs: 16           # the given block's value (record trial 0); not varied alone
-  gamma: 0.95            # hardest seeds -5.19/-5.10/-4.98 at gamma 0.99 -> -3.91/-3.96/-4.02
+  gamma: 0.95            # hardest seeds -5.19/-5.10/-4.98 at gamma 0.99 -> -3.91/-3.96/-4.02 (answers/bench/earlier_block/Reacher-v4*.csv)
   gae_lambda: 0.95       # the given block's value; not varied alone
   lr: 0.001              # the given block's value; not varied alone
   num_steps: 512         # the given block's value; not varied alone
@@ -60,7 +60,7 @@ Reacher-v4:
   anneal_lr: true        # the given block's value; not varied alone
   obs_norm: true         # -4.40 without it against -3.93 (ablation, seeds 0-2)
   reward_scale: true     # -3.92 without it against -3.93 on seeds 0-2 (ablation, trial 13): kept from the given block
-  init_log_std: -1.0     # std 0.37 at the start: log-std 0 reached the target later (204,800 vs 131,072 steps)
+  init_log_std: -1.0     # std 0.37 at the start: log-std 0 reached the target later (204,800 vs 131,072 steps, seed 0: ablation sweep)
   eval_every: 5
   stop_score: -4.3       # -4.5 returned policies scoring -4.69 and -4.74 on fresh episodes (re_a)
 
