@@ -61,10 +61,13 @@ def first_crossing(history, target):
 
 def run_seed(env_id, config, seed, num_ep=100, callback=None):
     """Train one seed and evaluate it; returns a flat dict of figures."""
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     policy = ppo.train(env_id=env_id, **{**config, "seed": seed}, save_dir=None, progress=False,
                        callback=callback)
     train_s = time.perf_counter() - start
+    # CPU seconds of this process: unlike the wall time, barely moved by other work on the machine
+    # (the trainer runs one torch thread), so runs made under different loads stay comparable.
+    train_cpu_s = time.process_time() - cpu_start
     totals = ppo.evaluate(policy, env_id, num_ep, seed + EVAL_SEED_OFFSET).totals
     last = policy.history[-1]
     steps = last["env_steps"]
@@ -76,6 +79,7 @@ def run_seed(env_id, config, seed, num_ep=100, callback=None):
         "score": float(totals.mean()),
         "score_std": float(totals.std()),
         "train_s": train_s,
+        "train_cpu_s": train_cpu_s,
         "env_steps": steps,
         "steps_per_s": steps / train_s,
         "steps_to_target": steps_to_target,
@@ -106,6 +110,8 @@ def summarize(runs):
         "score_min": float(scores.min()),
         "score_median": float(np.median(scores)),
         "train_s_median": float(np.median([r["train_s"] for r in runs])),
+        "train_cpu_s_median": (float(np.median([r["train_cpu_s"] for r in runs]))
+                               if all("train_cpu_s" in r for r in runs) else None),
         "steps_per_s_median": float(np.median([r["steps_per_s"] for r in runs])),
         "steps_to_target_median": float(np.median(crossed)) if crossed else None,
         "seconds_to_target_median": float(np.median(crossed_s)) if crossed_s else None,

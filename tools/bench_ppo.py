@@ -66,12 +66,12 @@ def bench_seeds(env_id, config, seeds, csv_path, jobs, storage=None, config_path
     jobs = min(jobs, len(seeds))
     print(f"{env_id}: {len(seeds)} seeds, {jobs} training(s) at a time (wall times are measured so), "
           f"target {TARGETS[env_id]:g}, grader's threshold > {threshold:g}; config {config}")
-    print(f"{'seed':>6} {'train s':>8} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
+    print(f"{'seed':>6} {'train s':>8} {'CPU s':>6} {'steps/s':>8} {'steps to tgt':>12} {'s to tgt':>8} {'score':>16}")
     rows = {}
     for seed, row in runs_of(env_id, config, seeds, jobs):
         rows[seed] = row
         verdict = " FAIL" if not row["grader_passed"] else "" if row["passed"] else " below the target"
-        print(f"{seed:>6} {row['train_s']:>8.1f} {row['steps_per_s']:>8.0f} "
+        print(f"{seed:>6} {row['train_s']:>8.1f} {row['train_cpu_s']:>6.1f} {row['steps_per_s']:>8.0f} "
               f"{fmt(row['steps_to_target'], '>12d')} {fmt(row['seconds_to_target'], '>8.1f')} "
               f"{row['score']:>8.2f} +- {row['score_std']:<6.2f}{verdict}  [{len(rows)}/{len(seeds)}]", flush=True)
         if csv_path:  # after every seed: an interrupted benchmark keeps the seeds it finished
@@ -81,7 +81,8 @@ def bench_seeds(env_id, config, seeds, csv_path, jobs, storage=None, config_path
     grader_passed = sum(r["grader_passed"] for r in runs)
     print(pass_line(f"seeds > {threshold:g} (the grader's val check)", grader_passed, len(runs)))
     print(pass_line(f"seeds >= {TARGETS[env_id]:g} (the handout's target)", s["passed"], len(runs)))
-    print(f"median: train {s['train_s_median']:.1f} s ({jobs} at a time), {s['steps_per_s_median']:.0f} steps/s, "
+    print(f"median: train {s['train_s_median']:.1f} s ({jobs} at a time; CPU {s['train_cpu_s_median']:.1f} s), "
+          f"{s['steps_per_s_median']:.0f} steps/s, "
           f"target reached after {fmt(s['steps_to_target_median'], '.0f')} steps / "
           f"{fmt(s['seconds_to_target_median'], '.1f')} s; score median {s['score_median']:.2f}, "
           f"mean {s['score_mean']:.2f}, min {s['score_min']:.2f}")
