@@ -46,8 +46,8 @@ CARTPOLE_TUNING = "100,52009,5000-5099"
 CANDIDATE_RUNS = {
     "cp_a": ("CartPole-v0", "100-109"), "cp_b": ("CartPole-v0", "100-109"), "cp_c": ("CartPole-v0", "100-109"),
     "cp_d": ("CartPole-v0", "100-109"), "cp_e": ("CartPole-v0", "100-109"),
-    "cp_f": ("CartPole-v0", CARTPOLE_TUNING), "cp_g": ("CartPole-v0", CARTPOLE_TUNING),
-    "cp_h": ("CartPole-v0", CARTPOLE_TUNING), "cp_i": ("CartPole-v0", CARTPOLE_TUNING),
+    "cp_f": ("CartPole-v0", CARTPOLE_TUNING), "cp_h": ("CartPole-v0", CARTPOLE_TUNING),
+    "cp_i": ("CartPole-v0", CARTPOLE_TUNING),
     "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_c": ("LunarLander-v2", "100,108,2,3,5,6"),
     "ll_d": ("LunarLander-v2", "100,108,2,3,5,6"), "ll_e": ("LunarLander-v2", "100,108,2,3,5,6"),

@@ -1,8 +1,8 @@
 CartPole-v0:
   epochs: 150
   num_envs: 16
-  gamma: 0.99
-  gae_lambda: 0.95
+  gamma: 0.995
+  gae_lambda: 0.98
   lr: 0.001
   num_steps: 64
   minibatch_size: 512
@@ -19,3 +19,4 @@ CartPole-v0:
   eval_every: 5
   stop_score: 199.5
   confirm_stop: true
+  norm_adv: false
