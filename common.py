@@ -121,6 +121,31 @@ def value_label(value):
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value).lower()
 
 
+def changes_from_block(config, block, defaults):
+    """{name: the config's value} where a config ran otherwise than an env's block would. A name
+    that only one of them sets counts at its default in `defaults` (ppo.train's), so a key the
+    config left out is a change when the block sets it otherwise. The seed is left out: runs over
+    seeds name theirs."""
+    def value(settings, name):
+        setting = settings.get(name, defaults.get(name))
+        # A new list, also for a list: yaml gives lists and defaults are tuples, and a list shared
+        # with the trial's config would be written as a yaml alias.
+        return list(setting) if isinstance(setting, (list, tuple)) else setting
+
+    names = [name for name in dict.fromkeys([*config, *block]) if name != "seed"]
+    return {name: value(config, name) for name in names if value(config, name) != value(block, name)}
+
+
+def first_reaching(history, target):
+    """The metrics of the first iteration whose rolling 100-episode mean reached target, or None."""
+    return next((metrics for metrics in history if metrics["mean_return"] >= target), None)
+
+
+def first_above(rewards, target):
+    """Index of the first reward above `target`, or None."""
+    return next((t for t, r in enumerate(rewards) if r > target), None)
+
+
 def save_figure(fig, path):
     """Save a matplotlib figure atomically and close it."""
     ext = os.path.splitext(path)[1].lstrip(".") or "png"

@@ -14,11 +14,12 @@ import time
 
 import gymnasium as gym
 import numpy as np
+import yaml
 
 import plan
 import ppo
 import train_npg
-from common import read_csv, write_csv
+from common import atomic_path, first_reaching, read_csv, write_csv
 
 ROOT = os.path.dirname(os.path.abspath(__file__))  # the project's folder
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes of training seed s are drawn from seed s + this
@@ -34,25 +35,6 @@ def block_config(env_id, path=ppo.DEFAULT_CONFIG):
     config = ppo.load_hyperparameters(env_id, path)
     config.pop("seed", None)
     return config
-
-
-def changes_from_block(config, block):
-    """{name: the config's value} where a config ran otherwise than an env's block would. A name
-    that only one of them sets counts at its ppo.train default, so a key the config left out is a
-    change when the block sets it otherwise. The seed is left out: runs over seeds name theirs."""
-    def value(settings, name):
-        setting = settings.get(name, TRAIN_DEFAULTS.get(name))
-        # A new list, also for a list: yaml gives lists and defaults are tuples, and a list shared
-        # with the trial's config would be written as a yaml alias.
-        return list(setting) if isinstance(setting, (list, tuple)) else setting
-
-    names = [name for name in dict.fromkeys([*config, *block]) if name != "seed"]
-    return {name: value(config, name) for name in names if value(config, name) != value(block, name)}
-
-
-def first_reaching(history, target):
-    """The metrics of the first iteration whose rolling 100-episode mean reached target, or None."""
-    return next((metrics for metrics in history if metrics["mean_return"] >= target), None)
 
 
 def first_crossing(history, target):
@@ -116,7 +98,7 @@ SWEEP_DIR = os.path.join(ROOT, "answers", "sweeps")
 
 
 def sweep_files(env_id, param, folder=SWEEP_DIR):
-    """The paths of a sweep's rows and curves in folder, named as plan.py names them."""
+    """The paths of a sweep's rows, curves and block in folder, named as plan.py names them."""
     return [os.path.join(folder, os.path.basename(path)) for path in plan.sweep_paths(env_id, param)]
 
 
@@ -127,7 +109,7 @@ def read_sweep(env_id, param, folder=SWEEP_DIR):
     rows last, so a crash between the two leaves a curve without its row: not a run, left out
     here, and run again by a resumed sweep. A row whose curve is gone is left out alike.
     """
-    rows_path, curves_path = sweep_files(env_id, param, folder)
+    rows_path, curves_path, _ = sweep_files(env_id, param, folder)
     rows = read_csv(rows_path) if os.path.exists(rows_path) else []
     curves = read_csv(curves_path) if os.path.exists(curves_path) else []
     runs = {(r["value"], r["seed"]) for r in rows} & {(c["value"], c["seed"]) for c in curves}
@@ -137,9 +119,12 @@ def read_sweep(env_id, param, folder=SWEEP_DIR):
     return rows, [c for c in curves if (c["value"], c["seed"]) in runs]
 
 
-def write_sweep(env_id, param, rows, curves, folder=SWEEP_DIR):
-    """Replace a sweep's two CSVs, each atomically, the rows last: their rename commits the runs."""
-    rows_path, curves_path = sweep_files(env_id, param, folder)
+def write_sweep(env_id, param, block, rows, curves, folder=SWEEP_DIR):
+    """Replace a sweep's files, each atomically: the block its runs start from, then the two CSVs,
+    the rows last, whose rename commits the runs."""
+    rows_path, curves_path, block_path = sweep_files(env_id, param, folder)
+    with atomic_path(block_path) as tmp, open(tmp, "w") as f:
+        yaml.safe_dump(block, f, sort_keys=False)
     write_csv(curves_path, curves)
     write_csv(rows_path, rows)
 

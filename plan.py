@@ -9,6 +9,16 @@ it without loading the trainers.
 # env's; NPG's mean reward should go above NPG_TARGET. ppo.py and train_npg.py import them from here.
 TARGETS = {"CartPole-v0": 195.0, "LunarLander-v2": 200.0, "Reacher-v4": -7.0}
 PPO_ENVS = list(TARGETS)
+# Each env's definition in gymnasium 0.29.1, as the report describes it (tests/test_plan.py checks
+# the spaces and time limits against gymnasium's): the state's and the action's sizes, the range
+# of a continuous action, the time limit, the reward of a step where it is constant, the bonus at
+# a landing or crash, and whether an episode can end before the time limit.
+ENV_DEFINITIONS = {
+    "CartPole-v0": {"state_dims": 4, "actions": 2, "max_steps": 200, "step_reward": 1, "ends_early": True},
+    "LunarLander-v2": {"state_dims": 8, "actions": 4, "max_steps": 1000, "landing_bonus": 100, "ends_early": True},
+    "Reacher-v4": {"state_dims": 11, "action_dims": 2, "low": -1.0, "high": 1.0, "max_steps": 50,
+                   "ends_early": False},
+}
 NPG_TARGET = 190
 NPG_HINT_ITERATIONS = 15  # the handout's hint: above NPG_TARGET "in about 15 steps"
 # What the course grader asserts of val over 100 episodes, strictly above: 195 for both envs it
@@ -30,6 +40,10 @@ RUN_FILES = ("model.pt", "metrics.csv", "learning_curve.png")  # what a PPO trai
 # again (eval_every 8, for speed), and its validation moved again, to 3000-3019, fixed the same way.
 TUNING_SEEDS = "0-9"
 VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "3000-3019", "Reacher-v4": "1000-1019"}
+# The first final blocks that failed on their validation seeds, each with the seeds it was run on:
+# the runs before it stopped in FIRST_BLOCK.format(env=env, ext="csv"), its block in ext "yaml".
+FIRST_BLOCKS = {"LunarLander-v2": "1000-1019"}
+FIRST_BLOCK = "answers/bench/{env}__validation_first_block.{ext}"
 TRIAL_SEEDS = "0-2"
 NPG_SEEDS = "0-19"
 
@@ -68,9 +82,10 @@ def candidate_command(name):
 
 
 def sweep_paths(env, param):
-    """The sweep's rows (one per value and seed) and its learning curves."""
+    """The sweep's rows (one per value and seed), its learning curves, and the block (seed aside)
+    whose one value each of its runs changes."""
     stem = f"answers/sweeps/{env}__{param}"
-    return [stem + ".csv", stem + "__curves.csv"]
+    return [stem + ".csv", stem + "__curves.csv", stem + "__block.yaml"]
 
 
 def sweep_command(env, param, values):

@@ -18,8 +18,8 @@ import sqlalchemy.exc
 import yaml
 
 import ppo
-from common import atomic_path
-from experiments import changes_from_block, summarize
+from common import atomic_path, changes_from_block
+from experiments import TRAIN_DEFAULTS, summarize
 
 DEFAULT_STORAGE = "sqlite:///" + os.path.join(os.path.dirname(os.path.abspath(__file__)), "answers", "tune.db")
 # Heartbeats and their retry have been "experimental" since Optuna 2.8; the warning would only add
@@ -116,7 +116,8 @@ def record_rows(study, block):
                            "mean_return": round(trial.intermediate_values[max(trial.intermediate_values)], 2)}
                           if pruned and trial.intermediate_values else None),
             "scores": attrs.get("scores"),
-            "changed": None if config is None or block is None else changes_from_block(config, block),
+            "changed": (None if config is None or block is None
+                        else changes_from_block(config, block, TRAIN_DEFAULTS)),
             "seeds_passed": attrs.get("passed"),
             "train_s_median": None if "train_s_median" not in attrs else round(attrs["train_s_median"], 1),
             "config": config,

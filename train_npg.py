@@ -32,7 +32,7 @@ import numpy as np  # noqa: E402
 
 import npg_utils as utils  # noqa: E402
 from common import (  # noqa: E402
-    HelpFormatter, Progress, atomic_path, fail, nonnegative_int, note_overwrite, plot_curve,
+    HelpFormatter, Progress, atomic_path, fail, first_above, nonnegative_int, note_overwrite, plot_curve,
     positive_float, positive_int, record_gif, run_command, seed_list, write_csv)
 from plan import NPG_TARGET  # noqa: E402
 
@@ -166,11 +166,6 @@ def train(N, T, delta, lamb=1e-3):
     return theta, episode_rewards
 
 
-def first_above(rewards, target=TARGET):
-    """Index of the first reward above `target`, or None."""
-    return next((t for t, r in enumerate(rewards) if r > target), None)
-
-
 def parse_args(argv=None):
     parser = argparse.ArgumentParser(
         description="Natural Policy Gradient with random Fourier features on CartPole-v0 "
@@ -222,7 +217,7 @@ def run_training(args):
                              for t, (r, e) in enumerate(zip(episode_rewards, etas))])
     plot_curve(episode_rewards, CURVE_PATH, f"NPG on {ENV_ID} (N={args.N}, delta={args.delta})",
                "iteration t", r"mean total reward of $\pi_{\theta_t}$", target=TARGET)
-    t = first_above(episode_rewards)
+    t = first_above(episode_rewards, TARGET)
     verdict = (f"first above {TARGET} at iteration {t}" if t is not None
                else f"never above {TARGET}: below the handout's target")
     print(f"saved theta to {os.path.relpath(THETA_PATH)}, rewards to "
@@ -241,7 +236,7 @@ def run_seeds(args):
                    npg_iterations(args.N, args.T, args.delta, args.lamb)]
         rows += [{"seed": seed, "iteration": t, "mean_reward": r}
                  for t, r in enumerate(rewards)]
-        firsts.append(first_above(rewards))
+        firsts.append(first_above(rewards, TARGET))
         finals.append(rewards[-1])
         bar.set_postfix(seed=seed, first_above_target=firsts[-1], final=f"{finals[-1]:.1f}")
     write_csv(SEEDS_PATH, rows)

@@ -86,3 +86,24 @@ def test_stages_run_every_command_once_and_each_after_what_it_needs():
     report = next(i for i, stage in enumerate(planned) if stage == [plan.commands(["report"])])
     trainings = set(plan.commands(plan.PARALLEL_PARTS))
     assert all(i < report for i, stage in enumerate(planned) for chain in stage for c in chain if c in trainings)
+
+
+def test_the_env_definitions_are_gymnasiums():
+    import gymnasium as gym
+    import numpy as np
+
+    for env_id, definition in plan.ENV_DEFINITIONS.items():
+        env = gym.make(env_id)
+        observations, actions = env.observation_space, env.action_space
+        found = {"state_dims": int(np.prod(observations.shape)), "max_steps": env.spec.max_episode_steps}
+        if isinstance(actions, gym.spaces.Discrete):
+            found["actions"] = int(actions.n)
+        else:
+            found.update(action_dims=int(np.prod(actions.shape)), low=float(actions.low.min()),
+                         high=float(actions.high.max()))
+        if "step_reward" in definition:  # a constant reward: the first step's
+            env.reset(seed=0)
+            found["step_reward"] = env.step(env.action_space.sample())[1]
+        env.close()
+        assert {k: definition[k] for k in found} == found, env_id
+    assert list(plan.ENV_DEFINITIONS) == plan.PPO_ENVS

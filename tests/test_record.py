@@ -7,7 +7,8 @@ import yaml
 import plan
 import ppo
 import record
-from experiments import changes_from_block
+from common import changes_from_block
+from experiments import TRAIN_DEFAULTS
 
 ENV_ID = "CartPole-v0"
 COMMITTED = open(ppo.DEFAULT_CONFIG).read()
@@ -64,9 +65,10 @@ def test_rewriting_the_committed_record_leaves_the_file_as_it_is(tmp_path, stora
 def test_changes_count_keys_left_at_the_trainers_default():
     # ppo.train's defaults, read from its signature: hidden_sizes (64, 64), eval_every 0, lr 3e-4.
     block = {"hidden_sizes": [128, 128], "eval_every": 5, "lr": 0.001, "seed": 42}
-    assert changes_from_block({"lr": 0.001}, block) == {"hidden_sizes": [64, 64], "eval_every": 0}
-    assert changes_from_block({"hidden_sizes": [64, 64], "lr": 3e-4, "seed": 7}, {"eval_every": 0}) == {}
-    assert changes_from_block({"num_envs": 8}, {}) == {"num_envs": 8}
+    assert changes_from_block({"lr": 0.001}, block, TRAIN_DEFAULTS) == {"hidden_sizes": [64, 64], "eval_every": 0}
+    assert changes_from_block({"hidden_sizes": [64, 64], "lr": 3e-4, "seed": 7}, {"eval_every": 0},
+                              TRAIN_DEFAULTS) == {}
+    assert changes_from_block({"num_envs": 8}, {}, TRAIN_DEFAULTS) == {"num_envs": 8}
 
 
 def test_each_trial_shows_what_it_changed_from_its_block(tmp_path, storage):

@@ -8,12 +8,14 @@ import sys
 import time
 
 import optuna
+import pytest
 import yaml
 
 import ppo
 import record
 from common import read_csv, value_label, write_csv
 from experiments import read_sweep, sweep_files
+from tools.sweeps import run_sweep
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
 ENV_ID, PARAM, VALUES = "CartPole-v0", "ent_coef", ["0", "0.01", "0.05"]
@@ -44,7 +46,7 @@ def finished(process):
 def test_a_killed_sweep_resumes_to_each_run_once_and_each_value_recorded_once(tmp_path):
     block = {**ppo.load_hyperparameters(ENV_ID), **TINY}
     (tmp_path / "hp.yaml").write_text(yaml.safe_dump({ENV_ID: block}, sort_keys=False))
-    rows_path, curves_path = sweep_files(ENV_ID, PARAM, tmp_path / "sweeps")
+    rows_path, curves_path, _ = sweep_files(ENV_ID, PARAM, tmp_path / "sweeps")
     labels = [value_label(yaml.safe_load(value)) for value in VALUES]
 
     # Kill it once the first value is complete (2 seeds, so recorded) and before the sweep ends.
@@ -64,6 +66,8 @@ def test_a_killed_sweep_resumes_to_each_run_once_and_each_value_recorded_once(tm
     assert ran(finished(sweep(tmp_path, "0-2"))) == sorted(wanted - at_kill)
     # Resumed again: nothing to run, and the record does not change.
     first_record = (tmp_path / "hp.yaml").read_text()
+    seedless = {k: v for k, v in block.items() if k != "seed"}
+    assert yaml.safe_load(open(sweep_files(ENV_ID, PARAM, tmp_path / "sweeps")[2])) == seedless
     assert ran(finished(sweep(tmp_path, "0-2"))) == []
     assert (tmp_path / "hp.yaml").read_text() == first_record
 
@@ -84,9 +88,22 @@ def test_a_killed_sweep_resumes_to_each_run_once_and_each_value_recorded_once(tm
 def test_a_run_counts_once_both_files_hold_it(tmp_path):
     row = {"value": 0.0, "seed": 0, "score": 200.0}
     curve = {"value": 0.0, "seed": 0, "iteration": 1, "env_steps": 64, "mean_return": 20.0}
-    rows_path, curves_path = sweep_files(ENV_ID, PARAM, tmp_path)
+    rows_path, curves_path, _ = sweep_files(ENV_ID, PARAM, tmp_path)
     # Seed 1's curve was written and its row was not (a crash between the two renames); seed 2's
     # row has no curve.
     write_csv(rows_path, [row, {**row, "seed": 2}])
     write_csv(curves_path, [curve, {**curve, "seed": 1}])
     assert read_sweep(ENV_ID, PARAM, tmp_path) == ([row], [curve])
+
+
+def test_a_sweep_of_another_block_than_its_runs_stops_before_running(tmp_path):
+    block = {**ppo.load_hyperparameters(ENV_ID), **TINY}
+    (tmp_path / "hp.yaml").write_text(yaml.safe_dump({ENV_ID: block}, sort_keys=False))
+    rows_path, curves_path, block_path = sweep_files(ENV_ID, PARAM, tmp_path)
+    write_csv(rows_path, [{"value": 0.0, "seed": 0, "score": 200.0}])
+    write_csv(curves_path, [{"value": 0.0, "seed": 0, "iteration": 1, "env_steps": 64, "mean_return": 20.0}])
+    with open(block_path, "w") as f:
+        yaml.safe_dump({**block, "epochs": 3}, f)  # the runs' block had another epochs
+    with pytest.raises(ValueError, match="did not start from CartPole-v0's block"):
+        run_sweep(ENV_ID, PARAM, [0.0, 0.01], [0, 1], "sqlite:///:memory:", tmp_path, str(tmp_path / "hp.yaml"))
+    assert len(read_csv(rows_path)) == 1

@@ -1,0 +1,15 @@
+epochs: 150
+num_envs: 16
+gamma: 0.95
+gae_lambda: 0.95
+lr: 0.001
+num_steps: 512
+minibatch_size: 512
+clip_ratio: 0.2
+vf_coef: 0.5
+update_epochs: 10
+anneal_lr: true
+obs_norm: true
+reward_scale: true
+init_log_std: -1.0
+ent_coef: 0.0
