@@ -44,6 +44,12 @@ VALIDATION_SEEDS = {"CartPole-v0": "1000-1019", "LunarLander-v2": "3000-3019", "
 # the runs before it stopped in FIRST_BLOCK.format(env=env, ext="csv"), its block in ext "yaml".
 FIRST_BLOCKS = {"LunarLander-v2": "1000-1019"}
 FIRST_BLOCK = "answers/bench/{env}__validation_first_block.{ext}"
+# The seed benchmark of the block that the sweeps of 2.7 ran, on TUNING_SEEDS, made at a commit from
+# before evaluation during training and the CPU pins (its command: EARLIER_COMMAND at that commit).
+EARLIER_BLOCK = "answers/bench/earlier_block/{env}.csv"
+EARLIER_COMMIT = "96a7391"
+EARLIER_COMMAND = "-m tools.bench_ppo --env {env} --seeds " + TUNING_SEEDS + " --csv " + EARLIER_BLOCK
+CPU_CORES = 2  # of the machine that measured every committed log; no log records it
 TRIAL_SEEDS = "0-2"
 NPG_SEEDS = "0-19"
 

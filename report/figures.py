@@ -1,6 +1,6 @@
 """Layer 3, figures: the report's PNGs, drawn from the logs (report.load) and the facts
-(report.facts). `draw(logs, facts, folder)` writes them all; the text layer names them by the
-file names below, and the PDF sets each at its width in WIDTHS.
+(report.facts). `draw(facts, logs, folder)` writes them all, under the names the template gives
+them; the PDF sets each at its width in WIDTHS.
 """
 import os
 
@@ -8,7 +8,7 @@ import matplotlib.ticker
 import numpy as np
 
 from common import plt, save_figure
-from plan import ONE_FACTOR_SWEEPS, PPO_ENVS, TARGETS
+from plan import NPG_SEEDS, ONE_FACTOR_SWEEPS, PPO_ENVS, TARGETS
 
 NPG = "fig_npg.png"
 SPREAD = "fig_tuning_spread.png"
@@ -16,29 +16,21 @@ SPREAD = "fig_tuning_spread.png"
 WIDTHS = {SPREAD: 0.75, **{f"fig_curve_{env}.png": 0.65 for env in PPO_ENVS}}
 
 
-def curve_name(env):
-    return f"fig_curve_{env}.png"
-
-
-def sweep_name(param):
-    return f"fig_sweep_{param}.png"
-
-
 def npg_figure(npg):
     """The default run (left) and the runs over seeds, mean, +- 1 std and min-max (right)."""
-    rewards, runs = npg["rewards"], npg["runs"]
+    rewards, runs = npg.rewards, npg.runs
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     left.plot(range(len(rewards)), rewards, marker="o")
-    left.set(title=f"default seed {npg['seed']}", xlabel="iteration t",
+    left.set(title=f"default seed {npg.defaults['seed']}", xlabel="iteration t",
              ylabel=r"mean total reward of $\pi_{\theta_t}$")
     t = np.arange(runs.shape[1])
     mean, std = runs.mean(0), runs.std(0)
     right.plot(t, mean, color="C1", label=f"mean of {len(runs)} seeds")
     right.fill_between(t, mean - std, mean + std, color="C1", alpha=0.3, label="+- 1 std")
     right.fill_between(t, runs.min(0), runs.max(0), color="C1", alpha=0.1, label="min-max")
-    right.set(title="seeds {}-{}".format(*npg["seeds"]), xlabel="iteration t")
+    right.set(title=f"seeds {NPG_SEEDS}", xlabel="iteration t")
     for ax in (left, right):
-        ax.axhline(npg["target"], color="gray", linestyle="--")
+        ax.axhline(npg.target, color="gray", linestyle="--")
         ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
     right.legend(loc="lower right")
@@ -58,7 +50,7 @@ def curve_figure(env, metrics, seed, window):
     return fig
 
 
-def spread_figure(record, signs):
+def spread_figure(record):
     """Every scored trial of the tuning record, relative to abs(target), one column an env."""
     fig, ax = plt.subplots(figsize=(8, 3.8))
     for i, env in enumerate(PPO_ENVS):
@@ -72,7 +64,7 @@ def spread_figure(record, signs):
     ax.set_xticks(range(len(PPO_ENVS)), PPO_ENVS)
     ax.set(ylabel="trial score / |target|", title="every scored configuration in the tuning record")
     for sign, style in ((1, "--"), (-1, ":")):
-        if signs[sign]:
+        if any(np.sign(TARGETS[env]) == sign for env in PPO_ENVS):
             ax.axhline(sign, color="gray", linestyle=style)
     ax.grid(alpha=0.3)
     return fig
@@ -82,13 +74,12 @@ def sweep_figure(param, sweeps, curves, episodes):
     """Per env: evaluation score per seed and value (top), mean learning curve per value (bottom)."""
     fig, axes = plt.subplots(2, len(PPO_ENVS), figsize=(4.2 * len(PPO_ENVS), 7), squeeze=False)
     for col, env in enumerate(PPO_ENVS):
-        sweep = sweeps[env, param]
-        labels = sweep["values"]
+        labels = [value.value for value in sweeps[env].sweeps[param].values]
         ax = axes[0, col]
         means = []
-        for i, scores in enumerate(sweep["scores"].values()):
-            ax.scatter([i] * len(scores), scores, color="C0", alpha=0.6)
-            means.append(np.mean(scores))
+        for i, value in enumerate(sweeps[env].sweeps[param].values):
+            ax.scatter([i] * len(value.scores), value.scores, color="C0", alpha=0.6)
+            means.append(value.mean)
         ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
         ax.axhline(TARGETS[env], color="gray", linestyle="--", label="target")
         ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
@@ -113,15 +104,15 @@ def sweep_figure(param, sweeps, curves, episodes):
     return fig
 
 
-def draw(logs, facts, folder):
+def draw(facts, logs, folder):
     """Write every figure of the report into folder; {file name: width in the PDF}."""
-    figures = {NPG: npg_figure(facts["npg"])}
-    for env in PPO_ENVS:
-        figures[curve_name(env)] = curve_figure(env, logs.metrics[env], facts["envs"][env]["seed"], facts["window"])
-    figures[SPREAD] = spread_figure(logs.record, facts["target_signs"])
-    curves = {key: sweep_curves for key, (_, sweep_curves) in logs.sweeps.items()}
+    figures = {NPG: npg_figure(facts.npg)}
+    for env, e in facts.envs.items():
+        figures[f"fig_curve_{env}.png"] = curve_figure(env, logs.metrics[env], e.seed, facts.window)
+    figures[SPREAD] = spread_figure(logs.record)
+    curves = {key: sweep_curves for key, (_, sweep_curves, _) in logs.sweeps.items()}
     for param in ONE_FACTOR_SWEEPS:
-        figures[sweep_name(param)] = sweep_figure(param, facts["sweeps"], curves, facts["episodes"])
+        figures[f"fig_sweep_{param}.png"] = sweep_figure(param, facts.envs, curves, facts.episodes)
     for name, fig in figures.items():
         save_figure(fig, os.path.join(folder, name))
     return {name: WIDTHS.get(name, 1.0) for name in figures}
