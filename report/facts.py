@@ -226,13 +226,13 @@ def one_value_gain(rows, defaults):
         if len(a["scores"]) != len(b["scores"]) or len(diff) != 1:
             continue
         param = next(iter(diff))
-        if param == "vf_coef" and 0 in (r["config"].get(param, defaults[param]) for r in (a, b)):
+        if param == "vf_coef" and 0 in (r["config"].get(param, defaults.get(param)) for r in (a, b)):
             continue
         worse, better = sorted((a, b), key=lambda r: np.mean(r["scores"]))
         gain = float(np.mean(better["scores"]) - np.mean(worse["scores"]))
         if best is None or gain > best.gain:
             best = Gain(param, len(a["scores"]), gain, *({"trial": r["trial"], "mean": float(np.mean(r["scores"])),
-                                                         "value": r["config"].get(param, defaults[param]),
+                                                         "value": r["config"].get(param, defaults.get(param)),
                                                          "worst": min(r["scores"])} for r in (worse, better)))
     return best
 

@@ -60,10 +60,11 @@ def render(facts, plan):
                              extensions=["jinja2.ext.do"])
     env.filters.update(f=fmt, config=config, yaml=block_yaml)
     env.globals.update(claim=claim, exp=math.exp)
+    template = env.get_template(TEMPLATE)
     try:
-        module = env.get_template(TEMPLATE).make_module({"f": facts, "plan": plan})
+        module = template.make_module({"f": facts, "plan": plan})
         return str(module), str(module.results_table())
     except ClaimError as exc:
-        line = next((frame.lineno for frame in reversed(traceback.extract_tb(exc.__traceback__))
-                     if frame.filename.endswith(TEMPLATE)), "?")
+        line = next(template.get_corresponding_lineno(frame.lineno)
+                    for frame in reversed(traceback.extract_tb(exc.__traceback__)) if frame.filename.endswith(TEMPLATE))
         raise ClaimError(f"{exc}; reword the sentence after it, report/{TEMPLATE} line {line}") from None

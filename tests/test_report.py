@@ -1,10 +1,13 @@
 """Tests of the report builder (make_report.py, report/): its own arithmetic against independent
-references, the PDF's tables, prose that follows the logs, and one-line errors for missing logs."""
+references, the PDF's tables, prose that follows the logs, claims that stop the build when the logs
+no longer bear them out, and one-line errors for missing logs."""
 import ast
 import csv
 import os
 import re
 import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -26,22 +29,6 @@ def test_gaussian_std_inverts_torch_entropy(stds):
     assert facts.gaussian_std(entropy, len(stds)) == pytest.approx(geometric_mean, rel=1e-6)
 
 
-def test_sweep_values_sorted_numbers_and_first_seen_words():
-    rows = [{"value": v} for v in [0.25, 0.5, 1.0, 0.25, 0.0]]
-    assert facts.sweep_values(rows) == [0.0, 0.25, 0.5, 1.0]
-    assert facts.sweep_values([{"value": "false"}, {"value": "true"}, {"value": "false"}]) == ["false", "true"]
-
-
-def test_the_block_the_sweeps_ran_is_read_off_their_trials():
-    # Each sweep's trials hold the block but for the swept value; the other sweep holds that one.
-    block = {"epochs": 80, "ent_coef": 0.0, "vf_coef": 0.5, "hidden_sizes": [128, 128]}
-    record = ([{"source": "given", "config": {"epochs": 10}}]
-              + [{"source": "sweep ent_coef", "config": {**block, "ent_coef": v}} for v in (0.001, 0.01)]
-              + [{"source": "sweep vf_coef", "config": {**block, "vf_coef": v}} for v in (0, 1.0)])
-    assert facts.sweep_block(record, {"epochs": 150, "seed": 1}) == block
-    assert facts.sweep_block(record[:1], {"epochs": 150, "seed": 1}) == {"epochs": 150}
-
-
 def test_the_largest_one_value_gain_pairs_trials_on_the_same_seeds_only():
     trial = lambda number, scores, **config: {"trial": number, "scores": scores, "config": {"lr": 1e-3, **config}}
     record = [trial(0, [1.0, 2.0], gamma=0.99), trial(1, [3.0, 4.0], gamma=0.95),
@@ -49,8 +36,8 @@ def test_the_largest_one_value_gain_pairs_trials_on_the_same_seeds_only():
               trial(3, [0.0, 0.0], gamma=0.95, vf_coef=0),  # the untrained critic is no tuning
               trial(4, [5.0, 5.0], gamma=0.9, lr=1e-4)]  # two values apart from every other
     gain = facts.one_value_gain(record, {"vf_coef": 0.5})
-    assert (gain["param"], gain["worse"]["trial"], gain["better"]["trial"]) == ("gamma", 0, 1)
-    assert gain["gain"] == pytest.approx(2.0) and (gain["worse"]["value"], gain["better"]["value"]) == (0.99, 0.95)
+    assert (gain.param, gain.worse["trial"], gain.better["trial"]) == ("gamma", 0, 1)
+    assert gain.gain == pytest.approx(2.0) and (gain.worse["value"], gain.better["value"]) == (0.99, 0.95)
     assert facts.one_value_gain(record[2:], {"vf_coef": 0.5}) is None
 
 
@@ -128,37 +115,9 @@ def test_each_layer_imports_only_the_layers_above_it():
         assert imported <= set(LAYERS[:i]), (name, imported)
 
 
-def prose_strings(tree):
-    """(line, text) of the string pieces of a module that can end up in the report: every string
-    literal and literal part of an f-string, but not docstrings, format specs ({x:.2f}) or the
-    SECTIONS table of the handout's section numbers."""
-    skip = set()
-    for node in ast.walk(tree):
-        if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef)) and ast.get_docstring(node, clean=False):
-            skip.add(id(node.body[0].value))
-        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
-            skip |= {id(n) for n in ast.walk(node.format_spec)}
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "SECTIONS" for t in node.targets):
-            skip |= {id(n) for n in ast.walk(node.value)}
-    return [(node.lineno, node.value) for node in ast.walk(tree)
-            if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in skip]
-
-
-def test_no_sentence_template_of_the_text_layer_holds_a_number():
-    # Env ids name envs and carry a version digit; every other digit of the report comes from the facts.
-    found = [(line, value) for line, value in prose_strings(module_tree("text"))
-             if value not in plan.PPO_ENVS and re.search(r"\d", value)]
-    assert found == []
-
-
-def test_the_digit_scan_finds_a_number_typed_into_an_f_string():
-    tree = ast.parse('def f(x):\n    """Docstring 42."""\n    return f"ran {x:.2f} on 16 envs"\n')
-    assert [value for _, value in prose_strings(tree) if re.search(r"\d", value)] == [" on 16 envs"]
-
-
 # --- The report follows its logs ---------------------------------------------------------------
 
-LOGS = ["hyperparameters.yaml", "README.md", load.NPG_CURVE, load.NPG_SEEDS,
+LOGS = [load.CONFIG, "README.md", load.NPG_CURVE, load.NPG_SEEDS,
         *[load.METRICS.format(env=env) for env in plan.PPO_ENVS]]
 LOG_FOLDERS = ["answers/bench", "answers/sweeps"]
 
@@ -176,8 +135,7 @@ def logs_copy(tmp_path):
 
 def built(root):
     """(the report's markdown, the README's results table) from the logs under root."""
-    found = facts.compute(load.read_logs(str(root)))
-    return text.markdown(found), text.results_table(found)
+    return text.render(facts.compute(load.read_logs(str(root))), plan)
 
 
 def csv_rows(path):
@@ -211,20 +169,22 @@ def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
     after, after_table = built(logs_copy)
 
     seeds = len(rows)
-    old_summary = f"{seeds} of {seeds} seeds reach 200; mean score {old_mean:.2f}, min {old_min:.2f}"
-    new_summary = f"{seeds - 1} of {seeds} seeds reach 200; mean score {new_mean:.2f}, min 150.50"
+    old_summary = f"{seeds} of {seeds} seeds reach the handout's 200"
+    new_summary = f"{seeds - 1} of {seeds} seeds reach the handout's 200"
     assert old_summary in before and old_summary not in after and new_summary in after
+    assert f"Mean score {old_mean:.2f}, min {old_min:.2f}" in before
+    assert f"Mean score {new_mean:.2f}, min 150.50" in after
     assert f"| {worst['seed']} | 150.50 +- " in after
-    old_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {old_mean:.2f}, {old_min:.2f} | {seeds}/{seeds} |"
-    new_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {new_mean:.2f}, 150.50 | {seeds - 1}/{seeds} |"
+    old_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {old_mean:.2f}, {old_min:.2f} | {seeds}/{seeds} ("
+    new_row = f"| {env} | 200 | {plan.VALIDATION_SEEDS[env]} | {new_mean:.2f}, 150.50 | {seeds - 1}/{seeds} ("
     assert old_row in before_table and new_row in after_table and old_row not in after_table
     # The block's gamma, in the block shown, in what it changed since the sweeps and since its first
     # version, and in the reading of its sample efficiency; the sweeps' readings keep their block's.
     assert "gamma: 0.99," in after and "gamma: 0.999," not in after.split("### Reacher-v4")[0].split(f"### {env}")[1]
-    assert "LunarLander's block has gamma 0.99 instead of 0.999" in after
-    gained = r"The block has since gained (.*?), chosen on tuning seeds"
-    assert "gamma" not in re.search(gained, before).group(1)
-    assert "gamma 0.99" in re.search(gained, after).group(1)
+    changes = re.search(rf"^\| {env} \| (.*?) \| (.*?) \|$", after.split("The final blocks differ")[1], flags=re.M)
+    assert "gamma=0.99," in changes.group(1) and "gamma=0.999," in changes.group(2)
+    now = r"the final block has (.*?), chosen on tuning seeds"
+    assert "gamma" not in re.search(now, before).group(1) and "gamma=0.99" in re.search(now, after).group(1)
     assert "with gamma 0.999 the credit for a landing" in before and "with gamma 0.99 the credit" in after
     assert "its returns run over up to 1000 steps at gamma 0.999" in after
     # The in-sample runs were of the old block: the report says they are not measured yet.
@@ -234,16 +194,72 @@ def test_the_prose_and_tables_follow_a_changed_benchmark_and_block(logs_copy):
     assert f"**Not yet measured:** the {env} benchmark on the tuning seeds" in after
 
 
-def test_no_npg_seed_above_the_target_is_said_so(logs_copy):
-    path = logs_copy / load.NPG_SEEDS
+def broken_claim(root, capsys):
+    """The one line make_report ends with on the logs under root, which must break a claim."""
+    assert make_report.main([], root=str(root)) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "Traceback" not in err
+    return err
+
+
+def test_a_sweep_that_makes_another_env_the_most_sensitive_breaks_that_claim(logs_copy, capsys):
+    path = logs_copy / plan.sweep_paths("CartPole-v0", "ent_coef")[0]
     rows = csv_rows(path)
     for row in rows:
-        row["mean_reward"] = str(min(float(row["mean_reward"]), plan.NPG_TARGET - 10))
+        if row["value"] == "0.05":
+            row["score"] = "50.0"
+    write_rows(path, rows)
+    # CartPole's one-factor means (the untrained critic aside) now span (the best - 50) / 195 of its
+    # target, beyond LunarLander's.
+    rows += [r for r in csv_rows(logs_copy / plan.sweep_paths("CartPole-v0", "vf_coef")[0]) if r["value"] != "0.0"]
+    best = max(np.mean([float(r["score"]) for r in rows if r["value"] == v]) for v in {r["value"] for r in rows})
+    err = broken_claim(logs_copy, capsys)
+    assert err.startswith('make_report: the claim "one-factor changes moved LunarLander\'s score most and '
+                          'CartPole\'s least" does not hold (by_span=[CartPole-v0, LunarLander-v2, Reacher-v4], '
+                          f"spans=[{(best - 50) / 195:.4g}, "), err
+    assert re.search(r"report/answers\.md\.j2 line \d+$", err.strip()), err
+
+
+def test_no_npg_seed_above_the_target_breaks_the_claims_of_the_npg_paragraph(logs_copy, capsys):
+    for log in (load.NPG_SEEDS, load.NPG_CURVE):
+        rows = csv_rows(logs_copy / log)
+        for row in rows:
+            row["mean_reward"] = str(min(float(row["mean_reward"]), plan.NPG_TARGET - 10))
+        write_rows(logs_copy / log, rows)
+    err = broken_claim(logs_copy, capsys)
+    assert err.startswith('make_report: the claim "the default NPG run goes above the target" does not hold '
+                          f"(final={plan.NPG_TARGET - 10:.4g})"), err
+
+
+def test_pass_counts_take_the_handouts_target_at_or_above_and_the_graders_threshold_strictly_above(logs_copy):
+    env = "CartPole-v0"
+    path = logs_copy / plan.VALIDATION_CSV.format(env=env)
+    rows = csv_rows(path)
+    rows[0]["score"] = str(plan.GRADER_THRESHOLDS[env])  # 195: the handout's target, not above the grader's
     write_rows(path, rows)
     markdown, _ = built(logs_copy)
-    seeds = len({row["seed"] for row in rows})
-    assert f"Over the {seeds} seeds, 0 exceed {plan.NPG_TARGET}; the final rewards range" in markdown
-    assert f"above {plan.NPG_TARGET} in about {plan.NPG_HINT_ITERATIONS} steps, does not hold" in markdown
+    n = len(rows)
+    # One-sided 95% Clopper-Pearson bounds: (1 - p)^n = 0.05 for no failure, and SciPy's beta
+    # quantile for one.
+    from scipy.stats import beta
+    none_failed, one_failed = 1 - 0.05 ** (1 / n), beta.ppf(0.95, 2, n - 1)
+    assert (f"{n} of {n} seeds reach the handout's 195 (so a failure rate of at most {none_failed:.1%}, at 95% "
+            f"confidence); {n - 1} of {n} score above the grader's 195 (at most {one_failed:.1%})") in markdown
+
+
+def test_the_same_logs_give_the_same_files(logs_copy):
+    made = ["answers/answers.md", "answers/answers.pdf", "README.md"]
+    contents = []
+    for _ in range(2):
+        assert make_report.main([], root=str(logs_copy)) == 0
+        contents.append([(logs_copy / path).read_bytes() for path in made])
+    assert contents[0] == contents[1]
+
+
+def test_the_report_loads_neither_torch_nor_gymnasium():
+    code = "import sys, tools.make_report; print(sorted({'torch', 'gymnasium'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], cwd=HERE, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
 
 
 def drop_file(root, path):
@@ -282,7 +298,7 @@ SWEEP = "answers/sweeps/Reacher-v4__vf_coef.csv"
      "learned_policy/Reacher-v4/metrics.csv is missing; run `python ppo.py --env Reacher-v4`"),
     (lambda root: drop_seed(root, load.NPG_SEEDS, 7), "answers/npg_seeds.csv lacks seed 7 (of 0-19); run "
                                                      "`python train_npg.py --seeds 0-19`"),
-    (lambda root: drop_file(root, load.EARLIER_CSV.format(env="CartPole-v0")),
+    (lambda root: drop_file(root, plan.EARLIER_BLOCK.format(env="CartPole-v0")),
      "answers/bench/earlier_block/CartPole-v0.csv is missing; restore it with `git checkout -- "),
 ])
 def test_a_missing_or_partial_log_is_one_line_naming_its_command(logs_copy, capsys, damage, message):
