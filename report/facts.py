@@ -182,7 +182,8 @@ def npg_facts(logs):
     runs = np.array([by_seed[seed] for seed in sorted(by_seed)])
     firsts = [first_above(run, plan.NPG_TARGET) for run in runs]
     latest = float(np.median([runs.shape[1] if t is None else t for t in firsts]))
-    return Npg(logs.npg_env, plan.NPG_TARGET, logs.npg_defaults, [row["iteration"] for row in logs.npg_curve], rewards, runs,
+    return Npg(logs.npg_env, plan.NPG_TARGET, logs.npg_defaults, [row["iteration"] for row in logs.npg_curve],
+               rewards, runs,
                first_above(rewards, plan.NPG_TARGET), [t for t in firsts if t is not None],
                None if latest >= runs.shape[1] else latest, list(runs[:, -1]), float(runs[:, -1].mean()))
 
@@ -191,8 +192,9 @@ def bench(rows, env):
     scores, target, threshold = [r["score"] for r in rows], plan.TARGETS[env], plan.GRADER_THRESHOLDS[env]
     passed, grader_passed = sum(s >= target for s in scores), sum(s > threshold for s in scores)
     steps = [r["steps_to_target"] for r in rows if r["steps_to_target"] is not None]
-    return Bench(rows, target, threshold, len(rows), passed, failure_upper_bound(len(rows) - passed, len(rows), CONFIDENCE),
-                 grader_passed, failure_upper_bound(len(rows) - grader_passed, len(rows), CONFIDENCE),
+    bound = lambda failed: failure_upper_bound(failed, len(rows), CONFIDENCE)  # noqa: E731
+    return Bench(rows, target, threshold, len(rows), passed, bound(len(rows) - passed),
+                 grader_passed, bound(len(rows) - grader_passed),
                  float(np.mean(scores)), min(scores), max(scores), median([r["train_s"] for r in rows]),
                  median([r["env_steps"] for r in rows]), steps, median(steps))
 
@@ -255,72 +257,92 @@ def policy_facts(metrics, space):
     return fact
 
 
+def without_seed(block):
+    return {k: v for k, v in (block or {}).items() if k != "seed"}
+
+
+def first_block_facts(logs, env):
+    """A first final block's runs on validation seeds, and how it differs from the final block."""
+    first, rows = logs.first_blocks[env]
+    block, defaults = logs.blocks[env], logs.train_defaults
+    failed = [r["seed"] for r in rows if r["score"] < plan.TARGETS[env]]
+    return {"rows": rows, "seeds": plan.FIRST_BLOCKS[env], "failed": failed[0] if failed else None,
+            "settings": {**defaults, **first}, "was": changes_from_block(first, block, defaults),
+            "now": changes_from_block(block, first, defaults), "log": plan.FIRST_BLOCK.format(env=env, ext="csv"),
+            "block_file": plan.FIRST_BLOCK.format(env=env, ext="yaml")}
+
+
+def sensitivity_facts(env, sweeps):
+    """Every one-factor setting once (each sweep repeats its block); vf_coef 0 removes the critic, not tunes it."""
+    settings = []
+    for param, sweep in sweeps.items():
+        for v in sweep.values:
+            block_setting = v.value == sweep.block_value
+            if param == "vf_coef" and v.value == 0 or block_setting and any(s.label == "final block" for s in settings):
+                continue
+            settings.append(v._replace(label="final block") if block_setting else v)
+    low, high = min(settings, key=lambda s: s.mean), max(settings, key=lambda s: s.mean)
+    return Sensitivity(settings, sum(s.at_target for s in settings), sum(s.below == 0 for s in settings), low, high,
+                       (high.mean - low.mean) / abs(plan.TARGETS[env]))
+
+
+def ablation_facts(logs, env, sweeps):
+    """The block the sweeps ran, on the seeds of env's ablations (its benchmark's runs), then each ablation."""
+    if env not in plan.ABLATIONS:
+        return []
+    seeds = {r["seed"] for param in plan.ABLATIONS[env] for r in logs.sweeps[env, param][0]}
+    runs = [r for r in logs.earlier[env] if r["seed"] in seeds]
+    block = value_facts(env, None, None, [r["score"] for r in runs],
+                        [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None],
+                        "none (the block the sweeps ran)")
+    return [block] + [v._replace(label=f"{param}={v.value}", effect=abs(v.mean - block.mean))
+                      for param in plan.ABLATIONS[env] for v in sweeps[param].values]
+
+
 def env_facts(logs, env):
     block, defaults, target, space = logs.blocks[env], logs.train_defaults, plan.TARGETS[env], plan.ENV_DEFINITIONS[env]
-    final = {k: v for k, v in block.items() if k != "seed"}
-    names = [name for name, (candidate, _) in logs.candidates.items() if plan.CANDIDATE_RUNS[name][0] == env
-             and {k: v for k, v in (candidate or {}).items() if k != "seed"} == final]
+    names = [name for name, (candidate, _) in logs.candidates.items()
+             if plan.CANDIDATE_RUNS[name][0] == env and without_seed(candidate) == without_seed(block)]
     validation = bench(logs.validation[env], env)
     tuning = bench([row for name in names for row in logs.candidates[name][1]], env) if names else None
     record = [{**r, "changes": None if r["config"] is None else changes_from_block(r["config"], block, defaults)}
               for r in logs.record.get(env, [])]
     scored = [r for r in record if r["score_mean"] is not None]
-    first = None
-    if env in logs.first_blocks:
-        first_block, rows = logs.first_blocks[env]
-        failed = [r["seed"] for r in rows if r["score"] < target]
-        first = {"rows": rows, "seeds": plan.FIRST_BLOCKS[env], "failed": failed[0] if failed else None,
-                 "settings": {**defaults, **first_block}, "was": changes_from_block(first_block, block, defaults),
-                 "now": changes_from_block(block, first_block, defaults),
-                 "log": plan.FIRST_BLOCK.format(env=env, ext="csv"), "block_file": plan.FIRST_BLOCK.format(env=env, ext="yaml")}
-    blocks = [block for (e, _), (_, _, block) in logs.sweeps.items() if e == env]
-    swept = blocks[0]
-    sweeps = {param: sweep_facts(env, param, logs.sweeps[env, param][0], logs.sweeps[env, param][2], defaults)
-              for e, param, _ in plan.SWEEPS if e == env}
-    settings = []  # every one-factor setting once (each sweep repeats its block); vf_coef 0 removes the critic
-    for param, sweep in sweeps.items():
-        for v in sweep.values:
-            block_setting = v.value == sweep.block_value
-            if not (param == "vf_coef" and v.value == 0) and not (block_setting and any(s.label == "final block" for s in settings)):
-                settings.append(v._replace(label="final block") if block_setting else v)
-    low, high = min(settings, key=lambda s: s.mean), max(settings, key=lambda s: s.mean)
-    sensitivity = Sensitivity(settings, sum(s.at_target for s in settings), sum(s.below == 0 for s in settings), low, high,
-                              (high.mean - low.mean) / abs(target))
-    earlier_scores = [r["score"] for r in logs.earlier[env]]
-    earlier = {"mean": float(np.mean(earlier_scores)), "std": float(np.std(earlier_scores)), "seeds": len(earlier_scores),
-               "share": float(np.std(earlier_scores)) / abs(target)}
-    ablations = []
-    if env in plan.ABLATIONS:
-        seeds = {r["seed"] for param in plan.ABLATIONS[env] for r in logs.sweeps[env, param][0]}
-        runs = [r for r in logs.earlier[env] if r["seed"] in seeds]
-        ablations = [value_facts(env, None, None, [r["score"] for r in runs],
-                                 [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None],
-                                 "none (the block the sweeps ran)")]
-        ablations += [v._replace(label=f"{param}={v.value}", effect=abs(v.mean - ablations[0].mean))
-                      for param in plan.ABLATIONS[env] for v in sweeps[param].values]
+    blocks = [swept for (e, _), (_, _, swept) in logs.sweeps.items() if e == env]
+    sweeps = {param: sweep_facts(env, param, rows, swept, defaults)
+              for (e, param), (rows, _, swept) in logs.sweeps.items() if e == env}
+    earlier = [r["score"] for r in logs.earlier[env]]
+    noise = float(np.std(earlier))
+    ablations = ablation_facts(logs, env, sweeps)
     gain = one_value_gain(logs.record.get(env, []), defaults)
-    moved = [{"param": a.param, "effect": a.effect} for a in ablations[1:] if a.effect > earlier["std"]]
-    moved += [{"param": gain.param, "effect": gain.gain}] if gain and gain.gain > earlier["std"] else []
-    trained = [v.mean for param in ("ent_coef", "vf_coef") for v in sweeps[param].values if (param, v.value) != ("vf_coef", 0)]
     vf = sweeps["vf_coef"]
     own = next((v.mean for v in vf.values if v.value == vf.block_value), vf.best.mean)
-    metrics, reached = logs.metrics[env], first_reaching(logs.metrics[env], target)
+    metrics = logs.metrics[env]
     return Env(
-        env, target, space, block, {**defaults, **block}, block.get("seed", defaults["seed"]), METRICS.format(env=env),
-        validation, tuning, names, first, record, max(scored, key=lambda r: r["score_mean"], default=None),
-        [r for r in scored if r["score_mean"] > (tuning or validation).score_mean],
-        [r for r in scored if r["source"] == "given"], policy_facts(metrics, space), reached,
-        metrics[-1]["env_steps"] / metrics[-1]["episodes"],
-        space["max_steps"] * space["step_reward"] if "step_reward" in space else None,
-        {**defaults, **swept}, changes_from_block(block, swept, defaults), changes_from_block(swept, block, defaults),
-        sweeps, {"scored": len(scored), "worst": min(r["score_mean"] for r in scored),
-                 "median": median([r["score_mean"] for r in scored]), "best": max(r["score_mean"] for r in scored),
-                 "at_target": sum(r["score_mean"] >= target for r in scored)} if scored else None,
-        sensitivity, ablations, gain, moved,
-        max(max(m) - min(m) for m in ([v.mean for v in sweeps["ent_coef"].values], [v.mean for v in vf.values if v.value != 0])),
-        sum(block.get(a.param, defaults[a.param]) != defaults[a.param] for a in ablations[1:]), earlier,
-        vf.values[0].mean < min(v.mean for v in vf.values[1:]), (own - vf.values[0].mean) / abs(target),
-        len({repr(block) for block in blocks}))
+        name=env, target=target, space=space, block=block, settings={**defaults, **block},
+        seed=block.get("seed", defaults["seed"]), metrics_log=METRICS.format(env=env),
+        validation=validation, tuning=tuning, tuning_names=names,
+        first=first_block_facts(logs, env) if env in logs.first_blocks else None,
+        record=record, best=max(scored, key=lambda r: r["score_mean"], default=None),
+        higher=[r for r in scored if r["score_mean"] > (tuning or validation).score_mean],
+        given=[r for r in scored if r["source"] == "given"],
+        policy=policy_facts(metrics, space), first_target=first_reaching(metrics, target),
+        episode_length=metrics[-1]["env_steps"] / metrics[-1]["episodes"],
+        max_return=space["max_steps"] * space["step_reward"] if "step_reward" in space else None,
+        sweep_block={**defaults, **blocks[0]}, sweep_changes=changes_from_block(block, blocks[0], defaults),
+        sweep_had=changes_from_block(blocks[0], block, defaults), sweep_blocks=len({repr(b) for b in blocks}),
+        sweeps=sweeps, sensitivity=sensitivity_facts(env, sweeps), ablations=ablations, gain=gain,
+        spread={"scored": len(scored), "worst": min(r["score_mean"] for r in scored),
+                "median": median([r["score_mean"] for r in scored]), "best": max(r["score_mean"] for r in scored),
+                "at_target": sum(r["score_mean"] >= target for r in scored)} if scored else None,
+        moved=[{"param": a.param, "effect": a.effect} for a in ablations[1:] if a.effect > noise]
+        + ([{"param": gain.param, "effect": gain.gain}] if gain and gain.gain > noise else []),
+        coefficient_range=max(max(m) - min(m) for m in ([v.mean for v in sweeps["ent_coef"].values],
+                                                        [v.mean for v in vf.values if v.value != 0])),
+        scaling_choices=sum(block.get(a.param, defaults[a.param]) != defaults[a.param] for a in ablations[1:]),
+        earlier={"mean": float(np.mean(earlier)), "std": noise, "seeds": len(earlier), "share": noise / abs(target)},
+        critic_matters=vf.values[0].mean < min(v.mean for v in vf.values[1:]),
+        critic_drop=(own - vf.values[0].mean) / abs(target))
 
 
 def compute(logs):
@@ -344,7 +366,8 @@ def compute(logs):
         ranked(lambda e: e.sensitivity.span, True), ranked(lambda e: e.sweeps["ent_coef"].span, True),
         ranked(lambda e: e.policy["ev_mean"]), ranked(lambda e: e.critic_drop, True),
         [env for env in ranked(lambda e: e.validation.steps_median or np.inf) if envs[env].validation.steps_to_target],
-        [env for env in ranked(lambda e: e.first_target["episodes"] if e.first_target else np.inf) if envs[env].first_target],
+        [env for env in ranked(lambda e: e.first_target["episodes"] if e.first_target else np.inf)
+         if envs[env].first_target],
         max(envs, key=lambda env: len(envs[env].record)),
         min(envs, key=lambda env: envs[env].sensitivity.every_seed / len(envs[env].sensitivity.settings)),
         [env for env, e in envs.items() if e.sensitivity.at_target < len(e.sensitivity.settings)],

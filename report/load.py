@@ -136,7 +136,8 @@ def keyword_defaults(tree, function):
 def literal(tree, keyword=None, name=None):
     """The first literal passed as `keyword`, or assigned to `name` at the top of the module."""
     if keyword:
-        return next(ast.literal_eval(n.value) for n in ast.walk(tree) if isinstance(n, ast.keyword) and n.arg == keyword)
+        return next(ast.literal_eval(n.value) for n in ast.walk(tree)
+                    if isinstance(n, ast.keyword) and n.arg == keyword)
     return next(ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.Assign)
                 and any(getattr(target, "id", None) == name for target in n.targets))
 
@@ -173,7 +174,7 @@ def read_logs(root):
     earlier = {}
     for env in plan.PPO_ENVS:
         path = plan.EARLIER_BLOCK.format(env=env)
-        how = f"{restore(path)} (it was `python {plan.EARLIER_COMMAND.format(env=env)}` at commit {plan.EARLIER_COMMIT})"
+        how = f"{restore(path)} (`python {plan.EARLIER_COMMAND.format(env=env)}` at commit {plan.EARLIER_COMMIT})"
         earlier[env] = read_rows(root, path, EARLIER_COLUMNS, how, plan.TUNING_SEEDS)
     metrics = {env: read_rows(root, METRICS.format(env=env), METRICS_COLUMNS, run(METRICS.format(env=env)))
                for env in plan.PPO_ENVS}

@@ -31,7 +31,8 @@ def shown(value):
 
 def claim(sentence, holds, **numbers):
     if not holds:
-        raise ClaimError(f'the claim "{sentence}" does not hold ({", ".join(f"{k}={shown(v)}" for k, v in numbers.items())})')
+        figures = ", ".join(f"{name}={shown(value)}" for name, value in numbers.items())
+        raise ClaimError(f'the claim "{sentence}" does not hold ({figures})')
     return ""
 
 
