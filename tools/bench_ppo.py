@@ -21,6 +21,7 @@ import cpu_pin  # noqa: F401  (first: pins the CPU code paths before numpy and t
 import argparse
 import multiprocessing
 import os
+import signal
 import statistics
 import sys
 
@@ -51,6 +52,8 @@ def runs_of(env_id, config, seeds, jobs):
     if jobs == 1:
         yield from map(run_one, tasks)
         return
+    # A kill of this process would leave the workers training on; as an exit, it ends the pool.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     with multiprocessing.get_context("spawn").Pool(jobs) as pool:
         yield from pool.imap_unordered(run_one, tasks)
 
