@@ -5,7 +5,7 @@ they come from); no wording. Which env ranks first on a measure is a fact here; 
 is a sentence of the template, under a claim.
 """
 import itertools
-from typing import NamedTuple, Optional
+from collections import namedtuple
 
 import numpy as np
 
@@ -16,145 +16,41 @@ from report.load import METRICS, NPG_CURVE, NPG_SEEDS
 LAST = 10  # a training log's last iterations, over which the trained policy is described
 CONFIDENCE = 0.95  # of the upper bound on a failure rate shown with each pass count
 
-
-class Npg(NamedTuple):
-    env: str
-    target: float
-    defaults: dict  # train_npg.py's flags
-    iterations: list
-    rewards: list  # the default run's mean reward per iteration
-    runs: np.ndarray  # seeds x iterations, the runs over the plan's seeds
-    first_default: Optional[int]  # the default run's first iteration above the target
-    reached: list  # the first iteration above the target of each seed that gets there
-    median_first: Optional[float]  # over all seeds, one that never gets there counting as latest
-    finals: list
-    finals_mean: float
-    curve_log: str = NPG_CURVE
-    seeds_log: str = NPG_SEEDS
-
-
-class Bench(NamedTuple):
-    """A block's runs over seeds: pass counts against the handout's target (>=) and the grader's threshold (>)."""
-    rows: list
-    target: float
-    threshold: float
-    seeds: int
-    passed: int
-    passed_bound: float  # upper confidence bound on the failure rate, at CONFIDENCE
-    grader_passed: int
-    grader_bound: float
-    score_mean: float
-    score_min: float
-    score_max: float
-    train_s_median: float
-    env_steps_median: float
-    steps_to_target: list  # of the seeds whose rolling training mean reached the target
-    steps_median: Optional[float]
-
-
-class Value(NamedTuple):
-    """One value of a sweep, or one setting of the one-factor changes."""
-    param: Optional[str]
-    value: object
-    label: str
-    scores: list
-    steps: list  # env steps to target, of the runs that reached it
-    mean: float
-    worst: float
-    below: int  # seeds below the target
-    at_target: bool  # the mean is
-    steps_median: Optional[float]
-    effect: float = 0.0  # distance of the mean from the block's (ablations)
-
-
-class Sweep(NamedTuple):
-    values: list  # Value per value tried, numbers in increasing order
-    best: Value
-    worst: Value
-    at_target: list  # the values whose mean reaches the target
-    span: float  # best mean - worst mean, over abs(target)
-    block_value: object  # the value of the block the sweep ran
-
-
-class Sensitivity(NamedTuple):
-    settings: list  # every one-factor setting (Value) but the untrained critic, the block once
-    at_target: int
-    every_seed: int  # settings with no seed below the target
-    low: Value
-    high: Value
-    span: float
-
-
-class Gain(NamedTuple):
-    param: str
-    seeds: int
-    gain: float
-    worse: dict
-    better: dict
-
-
-class Env(NamedTuple):
-    name: str
-    target: float
-    space: dict  # plan.ENV_DEFINITIONS
-    block: dict
-    settings: dict  # the block, ppo.train's defaults where it leaves a value out
-    seed: int
-    metrics_log: str
-    validation: Bench
-    tuning: Optional[Bench]  # the candidate runs of the final block
-    tuning_names: list
-    first: Optional[dict]  # a first final block's benchmark: rows, seeds, failed, settings, was, now, files
-    record: list  # the tuning record's rows, each with its changes from the final block
-    best: Optional[dict]
-    higher: list  # the trials scoring above the final block's (tuning, else validation) mean
-    given: list  # the hand-picked trials that were scored
-    policy: dict  # entropy, its share kept, std (Gaussian), explained variance
-    first_target: Optional[dict]  # the committed model's first iteration at the target
-    episode_length: float
-    max_return: Optional[float]
-    sweep_block: dict  # the block the sweeps ran, defaults filled in
-    sweep_changes: dict  # the final block's values where it differs from that block
-    sweep_had: dict  # and that block's
-    sweeps: dict  # param -> Sweep
-    spread: Optional[dict]  # the tuning record's scored trials: scored, worst, median, best, at_target
-    sensitivity: Sensitivity
-    ablations: list  # Value: the block the sweeps ran (first), then each ablation
-    gain: Optional[Gain]
-    moved: list  # the ablations and the gain that moved the score beyond the seed-to-seed spread
-    coefficient_range: float  # the widest spread of means over a loss-coefficient sweep, critic trained
-    scaling_choices: int  # ablated settings the final block sets otherwise than the default
-    earlier: dict  # benchmark of the block the sweeps ran: mean, std, seeds, share (std / abs(target))
-    critic_matters: bool  # the untrained critic scores below every trained one
-    critic_drop: float  # the block's mean less the untrained critic's, over abs(target)
-    sweep_blocks: int  # distinct blocks among the env's sweeps
-
-
-class Facts(NamedTuple):
-    episodes: int
-    window: int
-    last: int
-    confidence: float
-    tuning_seeds: int
-    sweep_seeds: str
-    seeds_per_value: list
-    npg: Npg
-    envs: dict
-    repeats: dict  # the sweeps' runs of their block that score what the benchmark's run scored: equal, compared
-    by_span: list  # the envs, by how far one-factor changes moved the mean, most first
-    by_entropy_span: list
-    by_ev: list  # by the explained variance of the committed critic, least first
-    by_critic_drop: list
-    by_steps: list  # by median env steps to target (validation), fewest first
-    by_episodes: list  # by the committed model's episodes to target
-    most_configs: str
-    narrowest: str  # fewest one-factor settings with every seed at the target
-    mean_below: list  # envs where a one-factor setting brings the mean below the target
-    widest_discrete: str  # the discrete env of the widest seed-to-seed spread
-    weight_matters: list  # envs where a critic weight above zero has a seed below the target
-    untrained_reaching: list
-    searched: list  # envs with a random search in the record
-    cheapest: str  # the env of the cheapest trials
+# The default run (rewards per iteration, its first iteration above the target) and the runs over the
+# plan's seeds (seeds x iterations): the first iteration above the target of each seed that gets there,
+# their median over all seeds (one that never gets there counting as the latest), the final rewards.
+Npg = namedtuple("Npg", "env target defaults iterations rewards runs first_default reached median_first "
+                 "finals finals_mean curve_log seeds_log", defaults=(NPG_CURVE, NPG_SEEDS))
+# A block's runs over seeds: the seeds reaching the handout's target (>=) and the grader's threshold (>),
+# each with an upper bound at CONFIDENCE on the failure rate; the env steps to target of the seeds whose
+# rolling training mean reached it.
+Bench = namedtuple("Bench", "rows target threshold seeds passed passed_bound grader_passed grader_bound "
+                   "score_mean score_min score_max train_s_median env_steps_median steps_to_target steps_median")
+# One value of a sweep, or one setting of the one-factor changes: `steps` to target of the runs that
+# reached it, `below` the seeds below the target, `effect` the distance of the mean from the block's.
+Value = namedtuple("Value", "param value label scores steps mean worst below at_target steps_median effect",
+                   defaults=(0.0,))
+# `values` in increasing order where they are numbers; `span` is best mean - worst mean over abs(target).
+Sweep = namedtuple("Sweep", "values best worst at_target span block_value")
+# Every one-factor setting but the untrained critic, the block once; `every_seed` counts the settings
+# with no seed below the target.
+Sensitivity = namedtuple("Sensitivity", "settings at_target every_seed low high span")
+Gain = namedtuple("Gain", "param seeds gain worse better")
+# An env's facts. `first`: a first final block's benchmark; `record`: the tuning record's rows with their
+# changes from the final block; `higher`: the trials above the final block's mean (tuning, else
+# validation); `moved`: the ablations and the gain beyond the seed-to-seed spread; `earlier`: the
+# benchmark of the block the sweeps ran; `critic_drop`: the block's mean less the untrained critic's,
+# over abs(target); `coefficient_range`: the widest spread of means over a loss-coefficient sweep.
+Env = namedtuple("Env", "name target space block settings seed metrics_log validation tuning tuning_names "
+                 "first record best higher given policy first_target episode_length max_return sweep_block "
+                 "sweep_changes sweep_had sweep_blocks sweeps spread sensitivity ablations gain moved "
+                 "coefficient_range scaling_choices earlier critic_matters critic_drop")
+# The envs ranked (`by_...`: spans and the critic's drop most first, explained variance least first, steps
+# and episodes to target fewest first), and the env (or envs) that a claim of the template names.
+Facts = namedtuple("Facts", "episodes window last confidence tuning_seeds sweep_seeds seeds_per_value npg "
+                   "envs repeats by_span by_entropy_span by_ev by_critic_drop by_steps by_episodes "
+                   "most_configs narrowest mean_below widest_discrete weight_matters untrained_reaching "
+                   "searched cheapest")
 
 
 def seed_range(seeds):
@@ -174,33 +70,34 @@ def gaussian_std(entropy, dims):
     return float(np.exp(entropy / dims - 0.5 * np.log(2 * np.pi * np.e)))
 
 
+def reached(rows):
+    return [r["steps_to_target"] for r in rows if r["steps_to_target"] is not None]
+
+
 def npg_facts(logs):
-    rewards = [row["mean_reward"] for row in logs.npg_curve]
-    by_seed = {}
-    for row in logs.npg_seeds:
-        by_seed.setdefault(row["seed"], []).append(row["mean_reward"])
-    runs = np.array([by_seed[seed] for seed in sorted(by_seed)])
-    firsts = [first_above(run, plan.NPG_TARGET) for run in runs]
+    rewards, target = [row["mean_reward"] for row in logs.npg_curve], plan.NPG_TARGET
+    seeds = sorted({row["seed"] for row in logs.npg_seeds})
+    runs = np.array([[row["mean_reward"] for row in logs.npg_seeds if row["seed"] == seed] for seed in seeds])
+    firsts = [first_above(run, target) for run in runs]
     latest = float(np.median([runs.shape[1] if t is None else t for t in firsts]))
-    return Npg(logs.npg_env, plan.NPG_TARGET, logs.npg_defaults, [row["iteration"] for row in logs.npg_curve],
-               rewards, runs,
-               first_above(rewards, plan.NPG_TARGET), [t for t in firsts if t is not None],
+    return Npg(logs.npg_env, target, logs.npg_defaults, [row["iteration"] for row in logs.npg_curve], rewards,
+               runs, first_above(rewards, target), [t for t in firsts if t is not None],
                None if latest >= runs.shape[1] else latest, list(runs[:, -1]), float(runs[:, -1].mean()))
 
 
 def bench(rows, env):
-    scores, target, threshold = [r["score"] for r in rows], plan.TARGETS[env], plan.GRADER_THRESHOLDS[env]
+    scores, n = [r["score"] for r in rows], len(rows)
+    target, threshold = plan.TARGETS[env], plan.GRADER_THRESHOLDS[env]
     passed, grader_passed = sum(s >= target for s in scores), sum(s > threshold for s in scores)
-    steps = [r["steps_to_target"] for r in rows if r["steps_to_target"] is not None]
-    bound = lambda failed: failure_upper_bound(failed, len(rows), CONFIDENCE)  # noqa: E731
-    return Bench(rows, target, threshold, len(rows), passed, bound(len(rows) - passed),
-                 grader_passed, bound(len(rows) - grader_passed),
+    steps = reached(rows)
+    return Bench(rows, target, threshold, n, passed, failure_upper_bound(n - passed, n, CONFIDENCE),
+                 grader_passed, failure_upper_bound(n - grader_passed, n, CONFIDENCE),
                  float(np.mean(scores)), min(scores), max(scores), median([r["train_s"] for r in rows]),
                  median([r["env_steps"] for r in rows]), steps, median(steps))
 
 
-def value_facts(env, param, value, scores, steps, label=None):
-    target = plan.TARGETS[env]
+def value_facts(env, param, value, rows, label=None):
+    scores, steps, target = [r["score"] for r in rows], reached(rows), plan.TARGETS[env]
     if label is None:
         label = f"{param}={value:g}" if isinstance(value, float) else f"{param}={value}"
     return Value(param, value, label, scores, steps, float(np.mean(scores)), min(scores),
@@ -210,9 +107,7 @@ def value_facts(env, param, value, scores, steps, label=None):
 def sweep_facts(env, param, rows, block, defaults):
     values = list(dict.fromkeys(r["value"] for r in rows))
     values = sorted(values) if all(isinstance(v, float) for v in values) else values
-    found = [value_facts(env, param, v, [r["score"] for r in rows if r["value"] == v],
-                         [r["steps_to_target"] for r in rows if r["value"] == v and r["steps_to_target"] is not None])
-             for v in values]
+    found = [value_facts(env, param, v, [r for r in rows if r["value"] == v]) for v in values]
     ranked = sorted(found, key=lambda v: v.mean, reverse=True)
     return Sweep(found, ranked[0], ranked[-1], [v.value for v in found if v.at_target],
                  (ranked[0].mean - ranked[-1].mean) / abs(plan.TARGETS[env]),
@@ -242,29 +137,20 @@ def one_value_gain(rows, defaults):
 def policy_facts(metrics, space):
     """How stochastic the committed policy is at the end (mean of the last LAST iterations) against
     its start, and how much of the return variance its critic explains."""
-    last = metrics[-LAST:]
-    fact = {"entropy_end": float(np.mean([m["entropy"] for m in last])),
-            "ev_end": float(np.mean([m["explained_variance"] for m in last])),
+    end = float(np.mean([m["entropy"] for m in metrics[-LAST:]]))
+    fact = {"entropy_end": end, "ev_end": float(np.mean([m["explained_variance"] for m in metrics[-LAST:]])),
             "ev_mean": float(np.mean([m["explained_variance"] for m in metrics]))}
     if "actions" in space:  # the share kept of the uniform policy's entropy
-        fact["max_entropy"] = float(np.log(space["actions"]))
-        fact["kept"] = fact["entropy_end"] / fact["max_entropy"]
-    else:  # of the first iteration's std
-        fact["std_start"] = gaussian_std(metrics[0]["entropy"], space["action_dims"])
-        fact["std_end"] = gaussian_std(fact["entropy_end"], space["action_dims"])
-        fact["kept"] = fact["std_end"] / fact["std_start"]
-        fact["shrink"] = 1 / fact["kept"]
-    return fact
-
-
-def without_seed(block):
-    return {k: v for k, v in (block or {}).items() if k != "seed"}
+        uniform = float(np.log(space["actions"]))
+        return {**fact, "max_entropy": uniform, "kept": end / uniform}
+    # of the first iteration's std
+    start, end = (gaussian_std(entropy, space["action_dims"]) for entropy in (metrics[0]["entropy"], end))
+    return {**fact, "std_start": start, "std_end": end, "kept": end / start, "shrink": start / end}
 
 
 def first_block_facts(logs, env):
     """A first final block's runs on validation seeds, and how it differs from the final block."""
-    first, rows = logs.first_blocks[env]
-    block, defaults = logs.blocks[env], logs.train_defaults
+    (first, rows), block, defaults = logs.first_blocks[env], logs.blocks[env], logs.train_defaults
     failed = [r["seed"] for r in rows if r["score"] < plan.TARGETS[env]]
     return {"rows": rows, "seeds": plan.FIRST_BLOCKS[env], "failed": failed[0] if failed else None,
             "settings": {**defaults, **first}, "was": changes_from_block(first, block, defaults),
@@ -291,9 +177,7 @@ def ablation_facts(logs, env, sweeps):
     if env not in plan.ABLATIONS:
         return []
     seeds = {r["seed"] for param in plan.ABLATIONS[env] for r in logs.sweeps[env, param][0]}
-    runs = [r for r in logs.earlier[env] if r["seed"] in seeds]
-    block = value_facts(env, None, None, [r["score"] for r in runs],
-                        [r["steps_to_target"] for r in runs if r["steps_to_target"] is not None],
+    block = value_facts(env, None, None, [r for r in logs.earlier[env] if r["seed"] in seeds],
                         "none (the block the sweeps ran)")
     return [block] + [v._replace(label=f"{param}={v.value}", effect=abs(v.mean - block.mean))
                       for param in plan.ABLATIONS[env] for v in sweeps[param].values]
@@ -301,6 +185,7 @@ def ablation_facts(logs, env, sweeps):
 
 def env_facts(logs, env):
     block, defaults, target, space = logs.blocks[env], logs.train_defaults, plan.TARGETS[env], plan.ENV_DEFINITIONS[env]
+    without_seed = lambda b: {k: v for k, v in (b or {}).items() if k != "seed"}  # noqa: E731
     names = [name for name, (candidate, _) in logs.candidates.items()
              if plan.CANDIDATE_RUNS[name][0] == env and without_seed(candidate) == without_seed(block)]
     validation = bench(logs.validation[env], env)
@@ -308,16 +193,15 @@ def env_facts(logs, env):
     record = [{**r, "changes": None if r["config"] is None else changes_from_block(r["config"], block, defaults)}
               for r in logs.record.get(env, [])]
     scored = [r for r in record if r["score_mean"] is not None]
-    blocks = [swept for (e, _), (_, _, swept) in logs.sweeps.items() if e == env]
-    sweeps = {param: sweep_facts(env, param, rows, swept, defaults)
-              for (e, param), (rows, _, swept) in logs.sweeps.items() if e == env}
+    means = [r["score_mean"] for r in scored]
+    swept = [(param, rows, swept) for (e, param), (rows, _, swept) in logs.sweeps.items() if e == env]
+    sweeps = {param: sweep_facts(env, param, rows, ran, defaults) for param, rows, ran in swept}
+    sweep_block = swept[0][2]
     earlier = [r["score"] for r in logs.earlier[env]]
     noise = float(np.std(earlier))
-    ablations = ablation_facts(logs, env, sweeps)
-    gain = one_value_gain(logs.record.get(env, []), defaults)
-    vf = sweeps["vf_coef"]
+    ablations, gain = ablation_facts(logs, env, sweeps), one_value_gain(logs.record.get(env, []), defaults)
+    vf, metrics = sweeps["vf_coef"], logs.metrics[env]
     own = next((v.mean for v in vf.values if v.value == vf.block_value), vf.best.mean)
-    metrics = logs.metrics[env]
     return Env(
         name=env, target=target, space=space, block=block, settings={**defaults, **block},
         seed=block.get("seed", defaults["seed"]), metrics_log=METRICS.format(env=env),
@@ -329,12 +213,12 @@ def env_facts(logs, env):
         policy=policy_facts(metrics, space), first_target=first_reaching(metrics, target),
         episode_length=metrics[-1]["env_steps"] / metrics[-1]["episodes"],
         max_return=space["max_steps"] * space["step_reward"] if "step_reward" in space else None,
-        sweep_block={**defaults, **blocks[0]}, sweep_changes=changes_from_block(block, blocks[0], defaults),
-        sweep_had=changes_from_block(blocks[0], block, defaults), sweep_blocks=len({repr(b) for b in blocks}),
+        sweep_block={**defaults, **sweep_block}, sweep_blocks=len({repr(ran) for _, _, ran in swept}),
+        sweep_changes=changes_from_block(block, sweep_block, defaults),
+        sweep_had=changes_from_block(sweep_block, block, defaults),
         sweeps=sweeps, sensitivity=sensitivity_facts(env, sweeps), ablations=ablations, gain=gain,
-        spread={"scored": len(scored), "worst": min(r["score_mean"] for r in scored),
-                "median": median([r["score_mean"] for r in scored]), "best": max(r["score_mean"] for r in scored),
-                "at_target": sum(r["score_mean"] >= target for r in scored)} if scored else None,
+        spread={"scored": len(means), "worst": min(means), "median": median(means), "best": max(means),
+                "at_target": sum(m >= target for m in means)} if means else None,
         moved=[{"param": a.param, "effect": a.effect} for a in ablations[1:] if a.effect > noise]
         + ([{"param": gain.param, "effect": gain.gain}] if gain and gain.gain > noise else []),
         coefficient_range=max(max(m) - min(m) for m in ([v.mean for v in sweeps["ent_coef"].values],
@@ -348,13 +232,10 @@ def env_facts(logs, env):
 def compute(logs):
     """Every fact of the report, from the logs."""
     envs = {env: env_facts(logs, env) for env in plan.PPO_ENVS}
-    equal = compared = 0
-    for (env, param), (rows, _, _) in logs.sweeps.items():
-        by_seed = {r["seed"]: r["score"] for r in logs.earlier[env]}
-        for r in rows:
-            if r["value"] == envs[env].sweeps[param].block_value and r["seed"] in by_seed:
-                compared += 1
-                equal += r["score"] == by_seed[r["seed"]]
+    earlier = {env: {r["seed"]: r["score"] for r in logs.earlier[env]} for env in envs}
+    # The sweeps' runs of their block against the benchmark's run of the same seed.
+    repeats = [r["score"] == earlier[env][r["seed"]] for (env, param), (rows, _, _) in logs.sweeps.items()
+               for r in rows if r["seed"] in earlier[env] and r["value"] == envs[env].sweeps[param].block_value]
     seeds = sorted({r["seed"] for rows, _, _ in logs.sweeps.values() for r in rows})
     ranked = lambda key, reverse=False: sorted(envs, key=lambda env: key(envs[env]), reverse=reverse)  # noqa: E731
     times = {env: median([r["train_s_median"] for r in logs.record.get(env, []) if r["train_s_median"] is not None])
@@ -362,7 +243,7 @@ def compute(logs):
     return Facts(
         logs.eval_episodes, logs.window, LAST, CONFIDENCE, len(parse_seeds(plan.TUNING_SEEDS)), seed_range(seeds),
         sorted({len(v.scores) for e in envs.values() for s in e.sweeps.values() for v in s.values}),
-        npg_facts(logs), envs, {"equal": equal, "compared": compared},
+        npg_facts(logs), envs, {"equal": sum(repeats), "compared": len(repeats)},
         ranked(lambda e: e.sensitivity.span, True), ranked(lambda e: e.sweeps["ent_coef"].span, True),
         ranked(lambda e: e.policy["ev_mean"]), ranked(lambda e: e.critic_drop, True),
         [env for env in ranked(lambda e: e.validation.steps_median or np.inf) if envs[env].validation.steps_to_target],
