@@ -1,7 +1,9 @@
 """Layer 5, the PDF: the report's markdown set on A4 with fpdf2, in embedded DejaVu fonts.
 
 Text goes through fpdf2's HTML renderer; tables are set by `write_table`, in the largest size at
-which no word of a cell breaks; each figure at its fraction of the text width.
+which no word of a cell breaks; each figure at its fraction of the text width. A heading goes to
+the next page rather than stand at the foot of one, and where the last page would hold only a few
+lines, the figures are shrunk a little, step by step, until it holds more or the text fits a page less.
 """
 import datetime
 import itertools
@@ -9,8 +11,12 @@ import os
 import re
 from html import unescape
 
+import markdown
 import matplotlib
 import numpy as np
+from fpdf import FPDF
+from fpdf.fonts import FontFace, TextStyle
+from PIL import Image
 
 from common import atomic_path
 
@@ -26,13 +32,6 @@ SHORT_HEADER_MM = 25  # a header up to this wide is set on one line when the tab
 HEADING_KEEP_MM = 40  # a heading with less room than this below it goes to the next page
 LAST_PAGE_MM = 40  # a last page holding less than this much text counts as near-empty
 FIGURE_SCALES = (1.0, 0.97, 0.94, 0.91, 0.88)  # figure sizes tried, in turn, against a near-empty last page
-
-
-def add_fonts(pdf):
-    """Embed DejaVu Sans and Sans Mono, each with bold and oblique styles, under FONTS' names."""
-    for family, stem in FONTS.items():
-        for style, suffix in STYLE_SUFFIX.items():
-            pdf.add_font(family, style, os.path.join(FONT_DIR, f"{stem}{suffix}.ttf"))
 
 
 def html_tables(html):
@@ -88,15 +87,11 @@ def table_layout(pdf, header, rows, width):
         needs = column_needs(pdf, header, rows, size)
         if sum(need[0] for need in needs) <= width:
             return size, [(list(range(len(header))), spread(needs, width))]
-    size = TABLE_PT[-1]
-    needs = column_needs(pdf, header, rows, size)
-    parts, current = [], [0]
+    parts = [[0]]
     for c in range(1, len(header)):
-        if current != [0] and sum(needs[k][0] for k in current + [c]) > width:
-            parts.append(current)
-            current = [0]
-        current.append(c)
-    parts.append(current)
+        if parts[-1] != [0] and sum(needs[k][0] for k in parts[-1] + [c]) > width:
+            parts.append([0])
+        parts[-1].append(c)
     if any(sum(needs[k][0] for k in part) > width for part in parts):
         raise ValueError(f"table {header}: a column is wider than the page even at {size:g} pt")
     return size, [(part, spread([needs[k] for k in part], width)) for part in parts]
@@ -104,8 +99,6 @@ def table_layout(pdf, header, rows, width):
 
 def write_table(pdf, header, rows):
     """One table, as `table_layout` sets it."""
-    from fpdf.fonts import FontFace
-
     size, parts = table_layout(pdf, header, rows, pdf.epw)
     pdf.set_font("dejavu", size=size)
     for columns, widths in parts:
@@ -126,21 +119,20 @@ def room_below_heading(pdf, part):
     figure = re.match(r'<h[1-6]>.*?</h[1-6]>\s*<p><img src="([^"]+)" width="(\d+)">', part, flags=re.S)
     if figure is None:
         return HEADING_KEEP_MM
-    from PIL import Image
     with Image.open(figure.group(1)) as image:
-        aspect = image.height / image.width
-    return HEADING_KEEP_MM + float(figure.group(2)) / pdf.k * aspect
+        return HEADING_KEEP_MM + float(figure.group(2)) / pdf.k * (image.height / image.width)
 
 
 def new_pdf():
-    """An empty A4 document with the report's fonts, margins and fixed date."""
-    from fpdf import FPDF
-
+    """An empty A4 document with the report's fonts (DejaVu Sans and Sans Mono, each with bold and
+    oblique styles), margins and fixed date."""
     pdf = FPDF(format="A4")
     # fpdf2's sentinel for "no date": the same logs then give the same bytes.
     pdf.set_creation_date(datetime.datetime(1969, 12, 31, 19, 0, 0, tzinfo=datetime.timezone.utc))
     pdf.set_auto_page_break(True, margin=15)
-    add_fonts(pdf)
+    for family, stem in FONTS.items():
+        for style, suffix in STYLE_SUFFIX.items():
+            pdf.add_font(family, style, os.path.join(FONT_DIR, f"{stem}{suffix}.ttf"))
     pdf.add_page()
     pdf.set_font("dejavu", size=BODY_PT)
     return pdf
@@ -148,8 +140,6 @@ def new_pdf():
 
 def render_pdf(html, widths, figure_scale, folder):
     """The FPDF document of the report's HTML, figures (files in folder) at figure_scale times their widths."""
-    from fpdf.fonts import FontFace, TextStyle
-
     html = re.sub(r'<img alt="([^"]*)" src="([^"]+)" />',
                   lambda m: f'<img src="{os.path.join(folder, m.group(2))}" '
                             f'width="{round(TEXT_WIDTH_PT * figure_scale * widths.get(m.group(2), 1.0))}">', html)
@@ -163,19 +153,14 @@ def render_pdf(html, widths, figure_scale, folder):
             write_table(pdf, *html_tables(part))
             continue
         if re.match(r"<h[1-6]>", part) and pdf.y > pdf.page_break_trigger - room_below_heading(pdf, part):
-            pdf.add_page()  # a heading is not left alone at the foot of a page
+            pdf.add_page()
         pdf.write_html(part, tag_styles=mono)
     return pdf
 
 
 def write_pdf(markdown_text, path, widths=None):
-    """Markdown -> HTML -> PDF with fpdf2, in embedded DejaVu fonts. Text goes through fpdf2's
-    HTML renderer; tables are set by `write_table`, so that no word breaks; each image at its
-    fraction of the text width (default all). Where the last page would hold only a few lines,
-    the figures are shrunk a little, step by step (FIGURE_SCALES), until it holds more or the
-    text fits a page less; if no step helps, they keep their size."""
-    import markdown
-
+    """The markdown as a PDF at path, each figure at its fraction of the text width in widths
+    (default all); if no step of FIGURE_SCALES fills the last page, the figures keep their size."""
     html = markdown.markdown(markdown_text, extensions=["tables", "fenced_code"])
     renders = (render_pdf(html, widths or {}, scale, os.path.dirname(path)) for scale in FIGURE_SCALES)
     first = next(renders)
