@@ -8,8 +8,8 @@ The commands' defaults (ppo.train's keywords, train_npg.py's flags) are read fro
 importing those modules would load torch to write markdown.
 """
 import ast
-import dataclasses
 import os
+from collections import namedtuple
 
 import yaml
 
@@ -34,24 +34,16 @@ class LogError(Exception):
     """A log is missing or partial; the message is one line that names the command making it."""
 
 
-@dataclasses.dataclass
-class Logs:
-    """Everything the report is built from, as read from the files under a root."""
-    blocks: dict  # env -> its block of hyperparameters.yaml
-    record: dict  # env -> the rows of its tuning_record
-    validation: dict  # env -> rows of the final block's benchmark on its validation seeds
-    candidates: dict  # name -> (the block of its yaml, the rows of its CSV)
-    earlier: dict  # env -> rows of the benchmark of the block the sweeps ran
-    first_blocks: dict  # env -> (the block, the rows) of a first final block's benchmark
-    sweeps: dict  # (env, param) -> (rows, curves, the block its runs changed one value of)
-    metrics: dict  # env -> the committed model's training log
-    npg_curve: list  # the NPG run with train_npg.py's defaults, one row an iteration
-    npg_seeds: list  # the NPG runs over the plan's seeds
-    train_defaults: dict  # ppo.train's keyword defaults
-    npg_defaults: dict  # train_npg.py's command-line defaults
-    npg_env: str  # the env train_npg.py trains on
-    eval_episodes: int  # evaluation episodes behind each benchmark and sweep score
-    window: int  # training episodes in a training log's rolling mean
+# Everything the report is built from, as read from the files under a root: by env, its block of
+# hyperparameters.yaml, the rows of its tuning_record, of its final block's benchmark on its validation
+# seeds, of the benchmark of the block its sweeps ran (`earlier`), (block, rows) of a first final block's
+# benchmark and its committed model's training log (`metrics`); by name, (block, rows) of the candidate
+# runs; by (env, param), (rows, curves, the block its runs changed one value of) of a sweep; the NPG run
+# with train_npg.py's defaults (one row an iteration) and the runs over the plan's seeds; ppo.train's
+# keyword defaults, train_npg.py's flags and env; the evaluation episodes behind each benchmark and sweep
+# score, and the training episodes in a training log's rolling mean (`window`).
+Logs = namedtuple("Logs", "blocks record validation candidates earlier first_blocks sweeps metrics npg_curve "
+                  "npg_seeds train_defaults npg_defaults npg_env eval_episodes window")
 
 
 def run(path):
