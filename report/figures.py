@@ -39,10 +39,9 @@ def npg_figure(npg):
 
 def curve_figure(env, metrics, seed, window):
     """The committed model's rolling training mean, iteration by iteration."""
-    target = TARGETS[env]
     fig, ax = plt.subplots(figsize=(7, 3.6))
     ax.plot([m["iteration"] for m in metrics], [m["mean_return"] for m in metrics])
-    ax.axhline(target, color="gray", linestyle="--", label=f"target {target:g}")
+    ax.axhline(TARGETS[env], color="gray", linestyle="--", label=f"target {TARGETS[env]:g}")
     ax.set(title=f"PPO on {env}, final configuration, seed {seed}", xlabel="training iteration",
            ylabel=f"average reward (last {window} episodes)")
     ax.grid(alpha=0.3)
@@ -54,51 +53,43 @@ def spread_figure(record):
     """Every scored trial of the tuning record, relative to abs(target), one column an env."""
     fig, ax = plt.subplots(figsize=(8, 3.8))
     for i, env in enumerate(PPO_ENVS):
-        scores = [r["score_mean"] for r in record.get(env, []) if r["score_mean"] is not None]
-        if not scores:
-            continue
         # Scores relative to the target put the three reward scales on one axis.
-        ratio = [s / abs(TARGETS[env]) for s in scores]
+        ratio = [r["score_mean"] / abs(TARGETS[env]) for r in record.get(env, []) if r["score_mean"] is not None]
         ax.scatter(np.full(len(ratio), i) + np.random.default_rng(i).uniform(-0.15, 0.15, len(ratio)), ratio,
                    alpha=0.6)
     ax.set_xticks(range(len(PPO_ENVS)), PPO_ENVS)
     ax.set(ylabel="trial score / |target|", title="every scored configuration in the tuning record")
-    for sign, style in ((1, "--"), (-1, ":")):
-        if any(np.sign(TARGETS[env]) == sign for env in PPO_ENVS):
-            ax.axhline(sign, color="gray", linestyle=style)
+    ax.axhline(1, color="gray", linestyle="--")  # the target of a positive-reward env
+    ax.axhline(-1, color="gray", linestyle=":")  # of a negative one
     ax.grid(alpha=0.3)
     return fig
 
 
-def sweep_figure(param, sweeps, curves, episodes):
+def sweep_figure(param, envs, sweeps, episodes):
     """Per env: evaluation score per seed and value (top), mean learning curve per value (bottom)."""
     fig, axes = plt.subplots(2, len(PPO_ENVS), figsize=(4.2 * len(PPO_ENVS), 7), squeeze=False)
     for col, env in enumerate(PPO_ENVS):
-        labels = [value.value for value in sweeps[env].sweeps[param].values]
-        ax = axes[0, col]
-        means = []
-        for i, value in enumerate(sweeps[env].sweeps[param].values):
-            ax.scatter([i] * len(value.scores), value.scores, color="C0", alpha=0.6)
-            means.append(value.mean)
-        ax.plot(range(len(labels)), means, color="C1", marker="s", label="mean over seeds")
-        ax.axhline(TARGETS[env], color="gray", linestyle="--", label="target")
-        ax.set_xticks(range(len(labels)), [f"{v:g}" if isinstance(v, float) else v for v in labels])
-        ax.set(title=env, xlabel=param, ylabel=f"evaluation score ({episodes} episodes)" if col == 0 else None)
-        ax.grid(alpha=0.3)
-        ax = axes[1, col]
-        for i, value in enumerate(labels):
-            runs = {}
-            for c in curves[env, param]:
+        values, (top, bottom) = envs[env].sweeps[param].values, axes[:, col]
+        for i, value in enumerate(values):
+            top.scatter([i] * len(value.scores), value.scores, color="C0", alpha=0.6)
+        top.plot(range(len(values)), [v.mean for v in values], color="C1", marker="s", label="mean over seeds")
+        top.axhline(TARGETS[env], color="gray", linestyle="--", label="target")
+        top.set_xticks(range(len(values)), [f"{v.value:g}" if isinstance(v.value, float) else v.value for v in values])
+        top.set(title=env, xlabel=param, ylabel=f"evaluation score ({episodes} episodes)" if col == 0 else None)
+        top.grid(alpha=0.3)
+        for i, value in enumerate(v.value for v in values):
+            runs = {}  # seed -> (env steps, rolling training return) per iteration
+            for c in sweeps[env, param][1]:
                 if c["value"] == value:
                     runs.setdefault(c["seed"], []).append((c["env_steps"], c["mean_return"]))
             length = min(len(r) for r in runs.values())
-            steps = [s for s, _ in next(iter(runs.values()))[:length]]
             mean = np.nanmean([[m for _, m in r[:length]] for r in runs.values()], axis=0)
-            ax.plot(steps, mean, color=f"C{i}", label=f"{param}={value:g}" if isinstance(value, float) else value)
-        ax.axhline(TARGETS[env], color="gray", linestyle="--")
-        ax.set(xlabel="env steps", ylabel="training return (mean of seeds)" if col == 0 else None)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+            bottom.plot([s for s, _ in next(iter(runs.values()))[:length]], mean, color=f"C{i}",
+                        label=f"{param}={value:g}" if isinstance(value, float) else value)
+        bottom.axhline(TARGETS[env], color="gray", linestyle="--")
+        bottom.set(xlabel="env steps", ylabel="training return (mean of seeds)" if col == 0 else None)
+        bottom.grid(alpha=0.3)
+        bottom.legend(fontsize=8)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     return fig
@@ -110,9 +101,8 @@ def draw(facts, logs, folder):
     for env, e in facts.envs.items():
         figures[f"fig_curve_{env}.png"] = curve_figure(env, logs.metrics[env], e.seed, facts.window)
     figures[SPREAD] = spread_figure(logs.record)
-    curves = {key: sweep_curves for key, (_, sweep_curves, _) in logs.sweeps.items()}
     for param in ONE_FACTOR_SWEEPS:
-        figures[f"fig_sweep_{param}.png"] = sweep_figure(param, facts.envs, curves, facts.episodes)
+        figures[f"fig_sweep_{param}.png"] = sweep_figure(param, facts.envs, logs.sweeps, facts.episodes)
     for name, fig in figures.items():
         save_figure(fig, os.path.join(folder, name))
     return {name: WIDTHS.get(name, 1.0) for name in figures}
