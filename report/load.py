@@ -21,6 +21,8 @@ NPG_CURVE = "learned_policy/NPG/rewards.csv"
 NPG_SEEDS = "answers/npg_seeds.csv"
 METRICS = "learned_policy/{env}/metrics.csv"
 CONFIG = "hyperparameters.yaml"
+README = "README.md"
+README_MARKERS = ("<!-- results:begin -->", "<!-- results:end -->")  # the results table stands between them
 RECORD_KEY = "tuning_record"
 # The columns the report reads, by the log. The training log's timing columns are not among them.
 BENCH_COLUMNS = ["seed", "score", "score_std", "train_s", "env_steps", "steps_to_target", "eval_steps",
@@ -111,6 +113,15 @@ def read_npg(root, iterations):
     if short:
         raise LogError(f"{NPG_SEEDS} is partial (seed {short[0]} has not {iterations} iterations); {run(NPG_SEEDS)}")
     return curve, seeds
+
+
+def read_readme(root):
+    """The README up to its results table, and from the end of it, markers included."""
+    with open(os.path.join(root, README)) as f:
+        head, begin, rest = f.read().partition(README_MARKERS[0])
+    if not begin or README_MARKERS[1] not in rest:
+        raise LogError(f"{README} lacks the {' ... '.join(README_MARKERS)} markers")
+    return head + begin, README_MARKERS[1] + rest.split(README_MARKERS[1], 1)[1]
 
 
 def source(name):

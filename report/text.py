@@ -24,9 +24,7 @@ def shown(value):
         return f"{value:.4g}"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(map(shown, value)) + "]"
-    return str(value)
+    return "[" + ", ".join(map(shown, value)) + "]" if isinstance(value, (list, tuple)) else str(value)
 
 
 def claim(sentence, holds, **numbers):
@@ -49,17 +47,13 @@ def config(changes):
     return text or "(the final block)"
 
 
-def block_yaml(block):
-    return yaml.safe_dump(block, sort_keys=False, default_flow_style=None).strip()
-
-
 def render(facts, plan):
     """(the report's markdown, the README's results table), from the template's one rendering."""
-    folder = os.path.dirname(os.path.abspath(__file__))
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(folder), undefined=jinja2.StrictUndefined,
-                             trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                             extensions=["jinja2.ext.do"])
-    env.filters.update(f=fmt, config=config, yaml=block_yaml)
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.dirname(os.path.abspath(__file__))),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+                             keep_trailing_newline=True, extensions=["jinja2.ext.do"])
+    env.filters.update(f=fmt, config=config,
+                       yaml=lambda block: yaml.safe_dump(block, sort_keys=False, default_flow_style=None).strip())
     env.globals.update(claim=claim, exp=math.exp)
     template = env.get_template(TEMPLATE)
     try:

@@ -6,7 +6,7 @@ Reads only logs, the blocks and the tuning record, names the command beside each
 table, and writes the same files again from the same logs. A missing or partial log stops it
 with one line naming the command that makes the log; a claim of the template (report/answers.md.j2)
 that the logs no longer bear out stops it with one line naming the claim. The builder is the
-package report/, in layers that data flows through one way: load -> facts -> figures -> text -> pdf.
+package report/.
 """
 import argparse
 import os
@@ -17,7 +17,6 @@ from common import HelpFormatter, atomic_path
 from report import facts, figures, load, pdf, text
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the project's folder
-README_MARKERS = ("<!-- results:begin -->", "<!-- results:end -->")
 
 
 def write(path, content):
@@ -30,16 +29,12 @@ def build(root):
     logs = load.read_logs(root)
     found = facts.compute(logs)
     markdown, table = text.render(found, plan)
-    readme = os.path.join(root, "README.md")
-    with open(readme) as f:
-        head, begin, rest = f.read().partition(README_MARKERS[0])
-    if not begin or README_MARKERS[1] not in rest:
-        raise load.LogError(f"README.md lacks the {' ... '.join(README_MARKERS)} markers")
+    before, after = load.read_readme(root)
     answers = os.path.join(root, "answers")
     widths = figures.draw(found, logs, answers)
     write(os.path.join(answers, "answers.md"), markdown)
     pdf.write_pdf(markdown, os.path.join(answers, "answers.pdf"), widths)
-    write(readme, head + begin + "\n" + table + "\n" + README_MARKERS[1] + rest.split(README_MARKERS[1], 1)[1])
+    write(os.path.join(root, load.README), before + "\n" + table + "\n" + after)
 
 
 def main(argv=None, root=ROOT):
