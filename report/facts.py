@@ -56,9 +56,8 @@ Facts = namedtuple("Facts", "episodes window last confidence tuning_seeds sweep_
 def seed_range(seeds):
     """Seeds as plan.py spells them: '0-2' for a run of three or more, else '1,4,5'."""
     seeds = sorted(set(seeds))
-    if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1)):
-        return f"{seeds[0]}-{seeds[-1]}"
-    return ",".join(map(str, seeds))
+    run = len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1))
+    return f"{seeds[0]}-{seeds[-1]}" if run else ",".join(map(str, seeds))
 
 
 def median(values):
@@ -194,9 +193,9 @@ def env_facts(logs, env):
               for r in logs.record.get(env, [])]
     scored = [r for r in record if r["score_mean"] is not None]
     means = [r["score_mean"] for r in scored]
-    swept = [(param, rows, swept) for (e, param), (rows, _, swept) in logs.sweeps.items() if e == env]
-    sweeps = {param: sweep_facts(env, param, rows, ran, defaults) for param, rows, ran in swept}
-    sweep_block = swept[0][2]
+    blocks = [ran for (e, _), (_, _, ran) in logs.sweeps.items() if e == env]  # the blocks its sweeps ran
+    sweeps = {param: sweep_facts(env, param, rows, ran, defaults)
+              for (e, param), (rows, _, ran) in logs.sweeps.items() if e == env}
     earlier = [r["score"] for r in logs.earlier[env]]
     noise = float(np.std(earlier))
     ablations, gain = ablation_facts(logs, env, sweeps), one_value_gain(logs.record.get(env, []), defaults)
@@ -213,9 +212,8 @@ def env_facts(logs, env):
         policy=policy_facts(metrics, space), first_target=first_reaching(metrics, target),
         episode_length=metrics[-1]["env_steps"] / metrics[-1]["episodes"],
         max_return=space["max_steps"] * space["step_reward"] if "step_reward" in space else None,
-        sweep_block={**defaults, **sweep_block}, sweep_blocks=len({repr(ran) for _, _, ran in swept}),
-        sweep_changes=changes_from_block(block, sweep_block, defaults),
-        sweep_had=changes_from_block(sweep_block, block, defaults),
+        sweep_block={**defaults, **blocks[0]}, sweep_changes=changes_from_block(block, blocks[0], defaults),
+        sweep_had=changes_from_block(blocks[0], block, defaults), sweep_blocks=len({repr(b) for b in blocks}),
         sweeps=sweeps, sensitivity=sensitivity_facts(env, sweeps), ablations=ablations, gain=gain,
         spread={"scored": len(means), "worst": min(means), "median": median(means), "best": max(means),
                 "at_target": sum(m >= target for m in means)} if means else None,
