@@ -24,6 +24,7 @@ CartPole-v0:
   hidden_sizes: [64, 64] # 128x128: 9.3 s median against 5.4 s, worst seed 195.82 against 196.70 (cp_a, cp_b)
   eval_every: 5
   stop_score: 199.5      # 198 let a policy with rare early falls through (196.70 on 100 fresh episodes, cp_b)
+  confirm_stop: true     # issue 18's seed 52009 stopped on one lucky evaluation (199.56; 191.71 on fresh episodes), as LunarLander's first block did
 
 LunarLander-v2:
   epochs: 400            # budget (1.6M steps): 300 ran out on validation seed 1000 of the first block
