@@ -53,7 +53,7 @@ RETRAIN_TESTS = [f"retrain/{env}" for env in RETRAINED]
 NPG_TOLERANCE = 1e-6  # the handout's "errors ... not larger than 1e-6"
 TORCH_TOLERANCE = 1e-5  # float32 tensors, as the trainer's rollouts hold them
 EPISODES = 100  # the grader's val(model, env, 100)
-FUNCTION_LIMITS = Limits(wall_s=25, memory_bytes=4 << 30)
+FUNCTION_LIMITS = Limits(wall_s=25, memory_bytes=2 << 30)
 POLICY_LIMITS = Limits(wall_s=240, memory_bytes=4 << 30)
 RETRAIN_LIMITS = Limits(wall_s=GRADER_TIMEOUT_S, memory_bytes=8 << 30)
 READY_S = 45  # a policy child's import and torch.load
@@ -92,7 +92,7 @@ class Inputs:
                 "lengths": self._key(np.array([len(r) for r in rewards]))}
 
 
-def child_failure(outcome, what):
+def child_failure(outcome, what, limits=FUNCTION_LIMITS):
     """The feedback line for a child that gave no usable result, or None if it gave one."""
     if outcome.status == "timeout":
         return f"{what} timed out after {outcome.seconds:.0f} s (does a module loop or wait at import?)"
@@ -106,7 +106,7 @@ def child_failure(outcome, what):
     if "error" in outcome.result:
         error = str(outcome.result["error"])
         if error.startswith("MemoryError"):
-            error += " (memory limit 4 GiB)"
+            error += f" (memory limit {limits.memory_bytes >> 30} GiB)"
         return f"{what} raised {error}"
     return None
 
@@ -550,7 +550,7 @@ def policy_judge(what, threshold, limits):
             return score > threshold, (f"mean reward {score:.1f} over {EPISODES} episodes run by the grader "
                                        f"({relation} {threshold:g}){trained}")
         if outcome.status != "ok" or (outcome.result and "error" in outcome.result):
-            return False, child_failure(outcome, what)
+            return False, child_failure(outcome, what, limits)
         return False, f"{what}: {outcome.session or 'the child ended without answering'}"
     return judge
 
