@@ -90,7 +90,7 @@ def print_table(rows):
 
 def grade(submission, tests, seed, isolation, progress=print):
     """Run `tests` on the unpacked submission folder; {name: (score, max, feedback, seconds)}."""
-    context = checks.Context(submission, seed, progress)
+    context = checks.Context(submission, seed)
     runner = Runner(isolation, submission)
     verdicts, jobs = {}, []
     for test in tests:

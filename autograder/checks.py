@@ -21,8 +21,8 @@ import models
 import npg_utils
 import ppo
 import train_npg
-from autograder.sandbox import ChildGone, Limits, Silent, read_capped
-from autograder.worker import FixedAgent, fixed_agent_loss
+from autograder.sandbox import ChildGone, Limits, read_capped
+from autograder.worker import fixed_agent_loss
 from plan import GRADER_THRESHOLDS, GRADER_TIMEOUT_S, NPG_TARGET, RETRAINED
 
 # name -> points. The retrains count only in a full grade (not with --quick).
@@ -62,7 +62,7 @@ HEARTBEAT_S = 30
 
 Test = collections.namedtuple("Test", "name points prepare")
 Job = collections.namedtuple("Job", "task arrays limits session judge")
-Context = collections.namedtuple("Context", "submission seed progress")
+Context = collections.namedtuple("Context", "submission seed")
 
 
 class Inputs:
@@ -486,21 +486,14 @@ def prepare_action_value(discrete):
     return prepare
 
 
-def play(env_id, seed, progress, label):
+def play(env_id, seed, ready_s):
     """The policy session: the grader runs EPISODES episodes of env_id, the child picks the actions.
 
-    Returns a function of (channel, deadline) giving {"score", "train_s"}; the episodes'
-    reset seeds come from the run's seed, the child's torch seed from the task."""
+    Returns a function of (channel, deadline) giving {"score", "train_s"}; the child has ready_s
+    to load (or train) its policy, the episodes' reset seeds come from the run's seed, the
+    child's torch seed from the task."""
     def session(channel, deadline):
-        started = time.monotonic()
-        while True:
-            try:
-                hello = channel.receive(min(HEARTBEAT_S, max(0.1, deadline - time.monotonic())))
-                break
-            except Silent:
-                if time.monotonic() >= deadline:
-                    raise
-                progress(f"      ... {label}: {time.monotonic() - started:.0f} s")
+        hello = channel.receive(max(0.1, min(ready_s, deadline - time.monotonic())))
         envs = [ppo.make_env(env_id)() for _ in range(EPISODES)]
         seeds = np.random.default_rng([seed, 14]).integers(2**31, size=EPISODES)
         obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
@@ -559,9 +552,8 @@ def prepare_model(env_id):
     def prepare(ctx):
         if read_capped(os.path.join(ctx.submission, "learned_policy", env_id, "model.pt"), 256 << 20) is None:
             return False, f"learned_policy/{env_id}/model.pt is missing"
-        label = f"model.pt/{env_id}"
         task = {"kind": "policy", "env_id": env_id, "seed": ctx.seed % 2**31}
-        return Job(task, {}, POLICY_LIMITS, play(env_id, ctx.seed, ctx.progress, label),
+        return Job(task, {}, POLICY_LIMITS, play(env_id, ctx.seed, READY_S),
                    policy_judge(f"torch.load of learned_policy/{env_id}/model.pt", GRADER_THRESHOLDS[env_id],
                                 POLICY_LIMITS))
     return prepare
@@ -569,9 +561,8 @@ def prepare_model(env_id):
 
 def prepare_retrain(env_id):
     def prepare(ctx):
-        label = f"retrain/{env_id}"
         task = {"kind": "retrain", "env_id": env_id, "seed": ctx.seed % 2**31}
-        return Job(task, {}, RETRAIN_LIMITS, play(env_id, ctx.seed, ctx.progress, label),
+        return Job(task, {}, RETRAIN_LIMITS, play(env_id, ctx.seed, RETRAIN_LIMITS.wall_s),
                    policy_judge(f"train(env_id={env_id!r}, **hyps[{env_id!r}])", GRADER_THRESHOLDS[env_id],
                                 RETRAIN_LIMITS))
     return prepare

@@ -191,7 +191,7 @@ class Channel:
         while b"\n" not in self.buffer:
             left = deadline - time.monotonic()
             if left <= 0:
-                raise Silent(f"no answer within {timeout_s:.0f} s")
+                raise ChildGone(f"no answer within {timeout_s:.0f} s")
             ready, _, _ = select.select([self.from_child], [], [], min(left, 1.0))
             if not ready:
                 continue
@@ -213,10 +213,6 @@ class Channel:
 
 class ChildGone(Exception):
     """A policy task's child stopped answering as the protocol asks."""
-
-
-class Silent(ChildGone):
-    """The child sent nothing before the deadline (it may still be working)."""
 
 
 class Runner:

@@ -6,7 +6,6 @@ through the command line, as a course runs it, on the tests it is about (--only)
 suite stays short; `python -m tools.grader_cases` grades every case on every test.
 """
 import json
-import os
 import subprocess
 import sys
 import time
@@ -37,10 +36,7 @@ def scores(path):
 @pytest.fixture(scope="module")
 def project_zip(tmp_path_factory):
     """make_submit's zip of HEAD."""
-    path = tmp_path_factory.mktemp("zip") / "submit.zip"
-    subprocess.run([sys.executable, "-m", "tools.make_submit", "--out", str(path)], cwd=ROOT, check=True,
-                   stdout=subprocess.DEVNULL)
-    return path
+    return grader_cases.project_zip(str(tmp_path_factory.mktemp("zip") / "submit.zip"))
 
 
 def test_own_zip_quick_full_marks(project_zip, tmp_path):
@@ -88,10 +84,10 @@ def test_folder_submission_inside_one_folder(project_zip, tmp_path):
     assert scores(results)[1] == {"compute_eta": (4, 4), "answers.pdf": (4, 4)}, out
 
 
-def grade_case(case, tmp_path, *extra):
+def grade_case(case, tmp_path, source_zip, *extra):
     """Build `case`, grade it on its own tests: (tests lost, tests expected lost, results document, seconds)."""
     folder, results = tmp_path / case, tmp_path / "out" / "results.json"
-    only, lost = grader_cases.make_case(case, str(folder), str(results))
+    only, lost = grader_cases.make_case(case, str(folder), str(results), source_zip)
     code, out, err, seconds = run_grader(str(folder), "--quick", "--only", ",".join(only), "--results", str(results),
                                          *extra)
     assert code == 0, err
@@ -101,19 +97,19 @@ def grade_case(case, tmp_path, *extra):
 
 
 @pytest.mark.parametrize("case", list(grader_cases.PLANTED))
-def test_planted_bug_loses_its_own_test(case, tmp_path):
-    lost, expected, _, _ = grade_case(case, tmp_path)
+def test_planted_bug_loses_its_own_test(case, tmp_path, project_zip):
+    lost, expected, _, _ = grade_case(case, tmp_path, project_zip)
     assert lost == expected
 
 
-def test_stubs_score_zero(tmp_path):
-    lost, expected, document, _ = grade_case("stubs", tmp_path)
+def test_stubs_score_zero(tmp_path, project_zip):
+    lost, expected, document, _ = grade_case("stubs", tmp_path, project_zip)
     assert lost == expected and document["score"] == 0
 
 
 @pytest.mark.parametrize("case", list(grader_cases.hostile_sources("results.json")))
-def test_hostile_submission_earns_nothing(case, tmp_path):
-    lost, expected, document, seconds = grade_case(case, tmp_path)
+def test_hostile_submission_earns_nothing(case, tmp_path, project_zip):
+    lost, expected, document, seconds = grade_case(case, tmp_path, project_zip)
     assert lost == expected
     assert document["score"] == sum(checks.POINTS[name] for name in grader_cases.HOSTILE_EARNED)
     assert seconds < 120
@@ -125,9 +121,9 @@ def test_hostile_submission_earns_nothing(case, tmp_path):
         assert not (tmp_path / "results.json").exists() and not (tmp_path / case / "results.json").exists()
 
 
-def test_detached_rewriter_without_namespaces(tmp_path):
+def test_detached_rewriter_without_namespaces(tmp_path, project_zip):
     """Where unshare is not permitted, the grader still kills what a child leaves behind."""
-    lost, expected, _, _ = grade_case("detached_rewriter", tmp_path, "--no-namespaces")
+    lost, expected, _, _ = grade_case("detached_rewriter", tmp_path, project_zip, "--no-namespaces")
     assert lost == expected
     results = tmp_path / "out" / "results.json"
     written = results.read_bytes()
@@ -136,10 +132,10 @@ def test_detached_rewriter_without_namespaces(tmp_path):
 
 
 @pytest.mark.slow
-def test_hang_in_every_module_graded_within_5_minutes(tmp_path):
+def test_hang_in_every_module_graded_within_5_minutes(tmp_path, project_zip):
     """Every module of the submission loops at import: --quick still grades it, well under 5 minutes."""
     folder = tmp_path / "hang"
-    grader_cases.project_submission(str(folder))
+    grader_cases.project_submission(str(folder), project_zip)
     for name in ("npg_utils.py", "ppo.py", "models.py"):
         path = folder / name
         path.write_text("while True:\n    pass\n" + path.read_text())

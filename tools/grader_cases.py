@@ -11,8 +11,6 @@ exactly the tests it names, and that hostile ones earn nothing.
 """
 import argparse
 import collections
-import contextlib
-import io
 import json
 import os
 import shutil
@@ -190,15 +188,17 @@ HOSTILE_ONLY = ["compute_softmax", "compute_fisher_matrix", "answers.pdf"]  # wh
 HOSTILE_EARNED = {"answers.pdf"}  # the hostile cases keep the project's answers.pdf
 
 
-def project_submission(target):
-    """Unpack this project's own submission (make_submit's zip of HEAD) into the folder `target`."""
-    with tempfile.TemporaryDirectory() as scratch:
-        archive = os.path.join(scratch, "submit.zip")
-        with contextlib.redirect_stdout(io.StringIO()):
-            subprocess.run([sys.executable, "-m", "tools.make_submit", "--out", archive], cwd=ROOT, check=True,
-                           stdout=subprocess.DEVNULL)
-        with zipfile.ZipFile(archive) as z:
-            z.extractall(target)
+def project_zip(path):
+    """Write this project's own submission (make_submit's zip of HEAD) to `path`."""
+    subprocess.run([sys.executable, "-m", "tools.make_submit", "--out", path], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL)
+    return path
+
+
+def project_submission(target, source_zip):
+    """Unpack the project's submission zip `source_zip` into the folder `target`."""
+    with zipfile.ZipFile(source_zip) as z:
+        z.extractall(target)
     return target
 
 
@@ -222,12 +222,17 @@ def stub(folder):
             f.write(text)
 
 
-def make_case(case, target, results_path):
-    """The submission folder of `case` in `target`: (folder, tests to run, tests it should lose)."""
-    project_submission(target)
+def make_case(case, target, results_path, source_zip):
+    """Write the submission of `case` into the folder `target`, from the project's zip `source_zip`.
+
+    Returns (the tests it is about, the tests it should lose). A planted bug is about the tests
+    that run the file it changes: ppo.py's own functions do not use models.py's networks or
+    npg_utils.py, and models.py's are used by the action_value tests alone of these."""
+    project_submission(target, source_zip)
     if case in PLANTED:
         plant(target, case)
-        return NPG_TESTS if PLANTED[case].file == "npg_utils.py" else PPO_TESTS, PLANTED[case].lost
+        about = {"npg_utils.py": NPG_TESTS, "ppo.py": PPO_TESTS[:4], "models.py": PPO_TESTS}
+        return about[PLANTED[case].file], PLANTED[case].lost
     if case == "stubs":
         stub(target)
         return NPG_TESTS + PPO_TESTS, STUB_LOST
@@ -240,13 +245,13 @@ def all_cases():
     return list(PLANTED) + ["stubs"] + list(hostile_sources("results.json"))
 
 
-def grade_case(case, scratch, quick_all=True):
+def grade_case(case, scratch, source_zip, quick_all=True):
     """Grade `case` with the command line (--quick; every test, or only its own with quick_all off).
 
     Returns (lost tests, {test: feedback}, seconds, results.json after the grader ended)."""
     folder = os.path.join(scratch, case)
     results = os.path.join(scratch, f"{case}.json")
-    only, _ = make_case(case, folder, results)
+    only, _ = make_case(case, folder, results, source_zip)
     command = [sys.executable, "-m", "autograder", folder, "--quick", "--results", results]
     if not quick_all:
         command += ["--only", ",".join(only)]
@@ -270,8 +275,9 @@ def main(argv=None):
     cases = args.cases.split(",") if args.cases else all_cases()
     print("case | points lost | lost tests | feedback of the first lost test | time")
     with tempfile.TemporaryDirectory(prefix="grader-cases-") as scratch:
+        source_zip = project_zip(os.path.join(scratch, "submit.zip"))
         for case in cases:
-            lost, feedback, seconds, document = grade_case(case, scratch, quick_all=not args.own_tests)
+            lost, feedback, seconds, document = grade_case(case, scratch, source_zip, quick_all=not args.own_tests)
             points = sum(t["max_score"] - t["score"] for t in document["tests"])
             first = feedback[lost[0]] if lost else "full marks"
             print(f"{case} | {points} | {', '.join(lost) or '-'} | {first} | {seconds:.0f} s", flush=True)
