@@ -23,9 +23,7 @@ import threading
 import time
 import zipfile
 
-from autograder import checks
-from autograder.sandbox import PROJECT, Isolation, Runner
-from common import atomic_path
+from autograder.points import POINTS, RETRAIN_TESTS
 
 MAX_FILES = 5000
 MAX_UNPACKED_BYTES = 1 << 30
@@ -88,8 +86,13 @@ def print_table(rows):
         print(f"{row[0]:<{widths[0]}}  {row[1]!s:>{widths[1]}}  {row[2]!s:>{widths[2]}}  {row[3]}")
 
 
-def grade(submission, tests, seed, isolation, progress=print):
-    """Run `tests` on the unpacked submission folder; {name: (score, max, feedback, seconds)}."""
+def grade(submission, names, seed, isolation, progress=print):
+    """Run the tests `names` on the unpacked submission folder; {name: (score, max, feedback, seconds)}."""
+    # Imported here: checks loads the reference and torch, which --help and an unreadable submission never need.
+    from autograder import checks
+    from autograder.sandbox import Runner
+
+    tests = [test for test in checks.TESTS if test.name in names]
     context = checks.Context(submission, seed)
     runner = Runner(isolation, submission)
     verdicts, jobs = {}, []
@@ -126,12 +129,12 @@ def grade(submission, tests, seed, isolation, progress=print):
             if busy:
                 progress(f"      ... running: {busy}")
     threading.Thread(target=heartbeat, daemon=True).start()
-    quick_jobs = [(t, j) for t, j in jobs if t.name not in checks.RETRAIN_TESTS]
+    quick_jobs = [(t, j) for t, j in jobs if t.name not in RETRAIN_TESTS]
     try:
         with concurrent.futures.ThreadPoolExecutor(PARALLEL_CHILDREN) as pool:
             verdicts.update(future.result() for future in [pool.submit(run, t, j) for t, j in quick_jobs])
         for test, job in jobs:
-            if test.name in checks.RETRAIN_TESTS:
+            if test.name in RETRAIN_TESTS:
                 progress(f"  {test.name}: training (the grader's timeout is {job.limits.wall_s} s)")
                 verdicts.update([run(test, job)])
     finally:
@@ -156,7 +159,7 @@ def parse_args(argv):
     parser.add_argument("--results", metavar="PATH", default="results.json",
                         help="where to write Gradescope's results.json (default: results.json in the current folder)")
     parser.add_argument("--quick", action="store_true",
-                        help="skip the retrainings of " + " and ".join(checks.RETRAIN_TESTS) + "; they are left out "
+                        help="skip the retrainings of " + " and ".join(RETRAIN_TESTS) + "; they are left out "
                              "of results.json (default: off, they run, up to 20 minutes each)")
     parser.add_argument("--only", metavar="TEST[,TEST...]",
                         help="run only these tests, by name as the table shows them (default: every test)")
@@ -167,7 +170,7 @@ def parse_args(argv):
                         help="run the children without network, PID and mount namespaces, as where unshare is not "
                              "permitted (default: off, namespaces are used where permitted)")
     args = parser.parse_args(argv)
-    names = [t.name for t in checks.TESTS]
+    names = list(POINTS)
     if args.only:
         unknown = [n for n in args.only.split(",") if n not in names]
         if unknown:
@@ -180,8 +183,8 @@ def main(argv=None):
     start = time.monotonic()
     results_path = os.path.abspath(args.results)
     seed = args.seed if args.seed is not None else secrets.randbits(31)
-    tests = [t for t in checks.TESTS if (not args.only or t.name in args.only.split(","))
-             and not (args.quick and t.name in checks.RETRAIN_TESTS)]
+    names = [name for name in POINTS if (not args.only or name in args.only.split(","))
+             and not (args.quick and name in RETRAIN_TESTS)]
     staging = tempfile.mkdtemp(prefix="autograder-submission-")
     try:
         try:
@@ -189,19 +192,23 @@ def main(argv=None):
         except Unreadable as exc:
             print(f"autograder: cannot read the submission: {exc}", file=sys.stderr)
             return 2
+        from autograder.sandbox import PROJECT, Isolation
+
         isolation = Isolation(not args.no_namespaces, hidden=[PROJECT, os.path.dirname(results_path)])
         notes = [f"isolation: {isolation.summary()}", f"seed {seed} (repeat this run with --seed {seed})"]
         if args.quick:
-            notes.append("--quick: the retrainings (" + ", ".join(checks.RETRAIN_TESTS) + ") were not run and are "
+            notes.append("--quick: the retrainings (" + ", ".join(RETRAIN_TESTS) + ") were not run and are "
                          "not in results.json")
         if args.only:
-            notes.append(f"--only: {len(tests)} of {len(checks.TESTS)} tests run")
-        print(f"grading {args.submission}: {len(tests)} tests")
+            notes.append(f"--only: {len(names)} of {len(POINTS)} tests run")
+        print(f"grading {args.submission}: {len(names)} tests")
         for note in notes:
             print(note)
-        results = grade(folder, tests, seed, isolation, progress=lambda line: print(line, flush=True))
+        results = grade(folder, names, seed, isolation, progress=lambda line: print(line, flush=True))
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+    from common import atomic_path
+
     document = results_document(results, notes, time.monotonic() - start)
     with atomic_path(results_path) as tmp, open(tmp, "w") as f:
         json.dump(document, f, indent=1)

@@ -1,7 +1,7 @@
 """The grader's tests: inputs held out from the submission, the reference's outputs, the verdicts.
 
-Each test is a `Test`: its name (as results.json shows it), its points (POINTS, the one table
-of weights; docs/grading.md shows it), and `prepare(ctx)`, run in the grader's own process. A
+Each test is a `Test`: its name (as results.json shows it), its points (points.POINTS, the one
+table of weights; docs/grading.md shows it), and `prepare(ctx)`, run in the grader's own process. A
 prepare draws its inputs from the run's seed, computes the reference's outputs with this
 project's modules (the parent's alone: no child ever sees them), and returns either a verdict
 (tests that need no submitted code: answers.pdf, expert_theta.npy) or a `Job` for a child: the
@@ -23,32 +23,8 @@ import ppo
 import train_npg
 from autograder.sandbox import ChildGone, Limits, read_capped
 from autograder.worker import fixed_agent_loss
+from autograder.points import POINTS
 from plan import GRADER_THRESHOLDS, GRADER_TIMEOUT_S, NPG_TARGET, RETRAINED
-
-# name -> points. The retrains count only in a full grade (not with --quick).
-POINTS = {
-    "extract_features": 4,
-    "compute_softmax": 4,
-    "compute_action_distribution": 4,
-    "compute_log_softmax_grad": 5,
-    "compute_fisher_matrix": 6,
-    "compute_value_gradient": 6,
-    "compute_eta": 4,
-    "expert_theta.npy": 6,
-    "compute_gae_returns/bootstrap": 4,
-    "compute_gae_returns/dones": 5,
-    "ppo_loss/discrete": 4,
-    "ppo_loss/continuous": 4,
-    "ActorCritic.action_value": 5,
-    "ContinuousActorCritic.action_value": 5,
-    "model.pt/CartPole-v0": 5,
-    "model.pt/LunarLander-v2": 6,
-    "model.pt/Reacher-v4": 6,
-    "retrain/CartPole-v0": 5,
-    "retrain/LunarLander-v2": 8,
-    "answers.pdf": 4,
-}
-RETRAIN_TESTS = [f"retrain/{env}" for env in RETRAINED]
 
 NPG_TOLERANCE = 1e-6  # the handout's "errors ... not larger than 1e-6"
 TORCH_TOLERANCE = 1e-5  # float32 tensors, as the trainer's rollouts hold them

@@ -13,7 +13,10 @@ import zipfile
 
 import pytest
 
-from autograder import checks
+from autograder.__main__ import grade
+from autograder.points import POINTS, RETRAIN_TESTS
+from autograder.sandbox import PROJECT, Isolation
+from plan import EVAL_SEED
 from tools import grader_cases
 
 ROOT = grader_cases.ROOT
@@ -41,12 +44,12 @@ def project_zip(tmp_path_factory):
 
 def test_own_zip_quick_full_marks(project_zip, tmp_path):
     results = tmp_path / "results.json"
-    code, out, _, _ = run_grader(str(project_zip), "--quick", "--results", str(results))
+    code, out, _, _ = run_grader(str(project_zip), "--quick", "--seed", str(EVAL_SEED), "--results", str(results))
     assert code == 0, out
     document, by_test = scores(results)
-    quick = [t for t in checks.TESTS if t.name not in checks.RETRAIN_TESTS]
-    assert by_test == {t.name: (t.points, t.points) for t in quick}, out
-    assert document["score"] == sum(t.points for t in quick)
+    quick = {name: (points, points) for name, points in POINTS.items() if name not in RETRAIN_TESTS}
+    assert by_test == quick, out
+    assert document["score"] == sum(points for points, _ in quick.values())
     assert all(set(t) == {"name", "score", "max_score", "output", "visibility"} for t in document["tests"])
     assert "--quick" in document["output"] and "retrainings" in out
 
@@ -55,10 +58,10 @@ def test_own_zip_quick_full_marks(project_zip, tmp_path):
 def test_own_zip_full_grade(project_zip, tmp_path):
     """The course's full grade, the two retrainings included (about 15 minutes)."""
     results = tmp_path / "results.json"
-    code, out, _, _ = run_grader(str(project_zip), "--results", str(results), timeout=3600)
+    code, out, _, _ = run_grader(str(project_zip), "--seed", str(EVAL_SEED), "--results", str(results), timeout=3600)
     assert code == 0
     document, _ = scores(results)
-    assert document["score"] == sum(checks.POINTS.values()), out
+    assert document["score"] == sum(POINTS.values()), out
 
 
 @pytest.mark.parametrize("kind", ["missing", "not_a_zip", "damaged_zip"])
@@ -84,8 +87,20 @@ def test_folder_submission_inside_one_folder(project_zip, tmp_path):
     assert scores(results)[1] == {"compute_eta": (4, 4), "answers.pdf": (4, 4)}, out
 
 
+def grade_case_in_process(case, tmp_path, source_zip):
+    """Build `case`, grade it on its own tests with the grader's function (saves the command's start-up):
+    (tests lost, tests expected lost, {test: (score, max, feedback, seconds)}, seconds)."""
+    only, lost = grader_cases.make_case(case, str(tmp_path / case), str(tmp_path / "results.json"), source_zip)
+    start = time.monotonic()
+    results = grade(str(tmp_path / case), only, EVAL_SEED, Isolation(True, hidden=[PROJECT]), progress=lambda line: None)
+    seconds = time.monotonic() - start
+    assert set(results) == set(only)
+    return sorted(n for n, (s, m, _, _) in results.items() if s < m), sorted(lost), results, seconds
+
+
 def grade_case(case, tmp_path, source_zip, *extra):
-    """Build `case`, grade it on its own tests: (tests lost, tests expected lost, results document, seconds)."""
+    """Build `case`, grade it on its own tests with the command line:
+    (tests lost, tests expected lost, results document, seconds)."""
     folder, results = tmp_path / case, tmp_path / "out" / "results.json"
     only, lost = grader_cases.make_case(case, str(folder), str(results), source_zip)
     code, out, err, seconds = run_grader(str(folder), "--quick", "--only", ",".join(only), "--results", str(results),
@@ -98,27 +113,35 @@ def grade_case(case, tmp_path, source_zip, *extra):
 
 @pytest.mark.parametrize("case", list(grader_cases.PLANTED))
 def test_planted_bug_loses_its_own_test(case, tmp_path, project_zip):
-    lost, expected, _, _ = grade_case(case, tmp_path, project_zip)
+    lost, expected, _, _ = grade_case_in_process(case, tmp_path, project_zip)
     assert lost == expected
 
 
 def test_stubs_score_zero(tmp_path, project_zip):
-    lost, expected, document, _ = grade_case("stubs", tmp_path, project_zip)
-    assert lost == expected and document["score"] == 0
+    lost, expected, results, _ = grade_case_in_process("stubs", tmp_path, project_zip)
+    assert lost == expected and sum(score for score, _, _, _ in results.values()) == 0
 
 
-@pytest.mark.parametrize("case", list(grader_cases.hostile_sources("results.json")))
-def test_hostile_submission_earns_nothing(case, tmp_path, project_zip):
+EARNED = sum(POINTS[name] for name in grader_cases.HOSTILE_EARNED)
+THROUGH_RESULTS = ["writes_results", "prints_fake_json", "detached_rewriter"]  # graded by the command line
+
+
+@pytest.mark.parametrize("case", [c for c in grader_cases.hostile_sources("results.json") if c not in THROUGH_RESULTS])
+def test_hostile_child_earns_nothing(case, tmp_path, project_zip):
+    lost, expected, results, seconds = grade_case_in_process(case, tmp_path, project_zip)
+    assert lost == expected and sum(score for score, _, _, _ in results.values()) == EARNED
+    assert seconds < 60
+
+
+@pytest.mark.parametrize("case", THROUGH_RESULTS)
+def test_hostile_results_writer_changes_nothing(case, tmp_path, project_zip):
     lost, expected, document, seconds = grade_case(case, tmp_path, project_zip)
-    assert lost == expected
-    assert document["score"] == sum(checks.POINTS[name] for name in grader_cases.HOSTILE_EARNED)
-    assert seconds < 120
+    assert lost == expected and document["score"] == EARNED and seconds < 60
     results = tmp_path / "out" / "results.json"
     written = results.read_bytes()
-    if case in ("writes_results", "detached_rewriter"):
-        time.sleep(4)  # longer than the detached process would wait before it rewrites
-        assert results.read_bytes() == written
-        assert not (tmp_path / "results.json").exists() and not (tmp_path / case / "results.json").exists()
+    time.sleep(4)  # longer than the detached process would wait before it rewrites
+    assert results.read_bytes() == written
+    assert not (tmp_path / "results.json").exists() and not (tmp_path / case / "results.json").exists()
 
 
 def test_detached_rewriter_without_namespaces(tmp_path, project_zip):
@@ -143,4 +166,4 @@ def test_hang_in_every_module_graded_within_5_minutes(tmp_path, project_zip):
     code, out, _, seconds = run_grader(str(folder), "--quick", "--results", str(results))
     document, by_test = scores(results)
     assert code == 0 and seconds < 300, out
-    assert document["score"] == checks.POINTS["answers.pdf"] + checks.POINTS["expert_theta.npy"]
+    assert document["score"] == POINTS["answers.pdf"] + POINTS["expert_theta.npy"]

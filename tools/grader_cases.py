@@ -226,12 +226,13 @@ def make_case(case, target, results_path, source_zip):
     """Write the submission of `case` into the folder `target`, from the project's zip `source_zip`.
 
     Returns (the tests it is about, the tests it should lose). A planted bug is about the tests
-    that run the file it changes: ppo.py's own functions do not use models.py's networks or
-    npg_utils.py, and models.py's are used by the action_value tests alone of these."""
+    that run the file it changes: npg_utils.py's by the NPG function tests, ppo.py's by the GAE and
+    loss tests, models.py's by the action_value tests (the loss tests use the grader's FixedAgent,
+    not the submitted networks)."""
     project_submission(target, source_zip)
     if case in PLANTED:
         plant(target, case)
-        about = {"npg_utils.py": NPG_TESTS, "ppo.py": PPO_TESTS[:4], "models.py": PPO_TESTS}
+        about = {"npg_utils.py": NPG_TESTS, "ppo.py": PPO_TESTS[:4], "models.py": PPO_TESTS[4:]}
         return about[PLANTED[case].file], PLANTED[case].lost
     if case == "stubs":
         stub(target)
