@@ -98,7 +98,10 @@ def grade(submission, names, seed, isolation, progress=print):
     verdicts, jobs = {}, []
     for test in tests:
         start = time.monotonic()
-        prepared = test.prepare(context)
+        try:
+            prepared = test.prepare(context)
+        except Exception as exc:  # as in run() below: the grader's own failure costs this test only
+            prepared = (False, f"the grader failed on this test: {type(exc).__name__}: {exc}")
         if isinstance(prepared, tuple) and not isinstance(prepared, checks.Job):
             verdicts[test.name] = (prepared, time.monotonic() - start)
         else:
