@@ -116,7 +116,7 @@ def grade(submission, names, seed, isolation, progress=print):
             outcome = runner.run(job.task, job.arrays, job.limits, job.session)
             verdict = job.judge(outcome)
         except Exception as exc:  # a failure of the grader itself costs this test, not the run
-            outcome, verdict = None, (False, f"the grader failed on this test: {type(exc).__name__}: {exc}")
+            verdict = (False, f"the grader failed on this test: {type(exc).__name__}: {exc}")
         with lock:
             seconds = time.monotonic() - running.pop(test.name)
         progress(f"  {'PASS' if verdict[0] else 'FAIL'} {test.name} ({seconds:.1f} s)")
