@@ -39,6 +39,7 @@ MAX_RESULT_BYTES = {"result.json": 1 << 20, "out.npz": 64 << 20}
 MAX_LINE_BYTES = 4 << 20  # one message on a policy task's pipe
 OUTPUT_CAP_BYTES = 16 << 20  # RLIMIT_FSIZE: any file the child writes, its stdout and stderr included
 PR_SET_CHILD_SUBREAPER = 36
+SESSION_GRACE_S = 10  # how long a policy task's child may take to exit after its session
 
 Outcome = collections.namedtuple("Outcome", "result arrays status seconds stderr_tail session")
 
@@ -282,18 +283,21 @@ class Runner:
                                        stdout=child_out if session else stdout, stderr=stderr,
                                        start_new_session=True, close_fds=True, env={"PATH": "/usr/bin:/bin"})
             self.live.add(process.pid)
-        session_value, status = None, None
+        session_value, status, deadline = None, None, start + limits.wall_s
         try:
             if session is not None:
                 os.close(child_in)
                 os.close(child_out)
                 try:
-                    session_value = session(Channel(to_child, from_child), start + limits.wall_s)
+                    session_value = session(Channel(to_child, from_child), deadline)
                 except ChildGone as exc:
                     session_value = str(exc)
                 os.close(to_child)
+                # Once the session is over the child has nothing left to do but write its result
+                # and exit; one that does not (still stuck at import) is not waited for.
+                deadline = min(deadline, time.monotonic() + SESSION_GRACE_S)
             try:
-                process.wait(timeout=max(0.1, start + limits.wall_s - time.monotonic()))
+                process.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 status = "timeout"
         finally:
