@@ -3,7 +3,8 @@
 # training seed, apart from the training's own streams) and returns the best policy evaluated,
 # stopping at the first evaluation that reaches stop_score: `epochs` is a budget, not the run.
 # The candidate runs behind each choice are in answers/bench/candidates/ (bench_ppo.py with the
-# yaml file beside each CSV); they used tuning seeds 0-9 and 100-114, never the validation seeds.
+# yaml file beside each CSV); they used tuning seeds 0-9, 100-114 and, for CartPole, 100, 52009 and
+# 5000-5099 (plan.CARTPOLE_TUNING), never the validation seeds.
 # cp_a, cp_b, ll_a, ll_b and re_a ran on the trainer of commit 7c30658; the others on today's, whose
 # Adam works on one flat tensor: the same formulas, another rounding, so each seed's run differs.
 CartPole-v0:
