@@ -67,6 +67,7 @@ CANDIDATE_RUNS = {
     "cp_a": ("CartPole-v0", "100-109"), "cp_b": ("CartPole-v0", "100-109"), "cp_c": ("CartPole-v0", "100-109"),
     "cp_d": ("CartPole-v0", "100-109"), "cp_e": ("CartPole-v0", "100-109"),
     "cp_f": ("CartPole-v0", CARTPOLE_TUNING),
+    "cp_g": ("CartPole-v0", "5000-5019"),  # the final block (cp_f + confirm_stop), one training at a time
     "cp_h": ("CartPole-v0", "100,52009,5000-5011"),  # stopped there: 2 of 14 seeds failed
     "cp_i": ("CartPole-v0", "100,52009,5000-5025,5027"),  # stopped there: 1.6x cp_f's env steps
     "ll_a": ("LunarLander-v2", "100,108,0-4"), "ll_b": ("LunarLander-v2", "100,108,2,3,5,6"),
