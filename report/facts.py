@@ -23,9 +23,11 @@ Npg = namedtuple("Npg", "env target defaults iterations rewards runs first_defau
                  "finals finals_mean curve_log seeds_log", defaults=(NPG_CURVE, NPG_SEEDS))
 # A block's runs over seeds: the seeds reaching the handout's target (>=) and the grader's threshold (>),
 # each with an upper bound at CONFIDENCE on the failure rate; the env steps to target of the seeds whose
-# rolling training mean reached it.
+# rolling training mean reached it; the CPU seconds' median and how many trainings ran at once (`jobs`),
+# where the log records them (None and [] where it does not).
 Bench = namedtuple("Bench", "rows target threshold seeds passed passed_bound grader_passed grader_bound "
-                   "score_mean score_min score_max train_s_median env_steps_median steps_to_target steps_median")
+                   "score_mean score_min score_max train_s_median env_steps_median steps_to_target steps_median "
+                   "train_cpu_s_median jobs")
 # One value of a sweep, or one setting of the one-factor changes: `steps` to target of the runs that
 # reached it, `below` the seeds below the target, `effect` the distance of the mean from the block's.
 Value = namedtuple("Value", "param value label scores steps mean worst below at_target steps_median effect",
@@ -92,7 +94,9 @@ def bench(rows, env):
     return Bench(rows, target, threshold, n, passed, failure_upper_bound(n - passed, n, CONFIDENCE),
                  grader_passed, failure_upper_bound(n - grader_passed, n, CONFIDENCE),
                  float(np.mean(scores)), min(scores), max(scores), median([r["train_s"] for r in rows]),
-                 median([r["env_steps"] for r in rows]), steps, median(steps))
+                 median([r["env_steps"] for r in rows]), steps, median(steps),
+                 median([r["train_cpu_s"] for r in rows]) if all("train_cpu_s" in r for r in rows) else None,
+                 sorted({r["jobs"] for r in rows if "jobs" in r}))
 
 
 def value_facts(env, param, value, rows, label=None):

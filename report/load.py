@@ -27,6 +27,8 @@ RECORD_KEY = "tuning_record"
 # The columns the report reads, by the log. The training log's timing columns are not among them.
 BENCH_COLUMNS = ["seed", "score", "score_std", "train_s", "env_steps", "steps_to_target", "eval_steps",
                  "selected_iteration", "iterations"]
+# A validation run also says how many trainings shared the machine and how much CPU each took.
+VALIDATION_COLUMNS = BENCH_COLUMNS + ["train_cpu_s", "jobs"]
 FIRST_BLOCK_COLUMNS = ["seed", "score", "score_std", "train_s"]
 EARLIER_COLUMNS = ["seed", "score", "steps_to_target"]
 METRICS_COLUMNS = ["iteration", "env_steps", "episodes", "mean_return", "entropy", "explained_variance"]
@@ -172,7 +174,7 @@ def read_logs(root):
         block_path, csv_path = (plan.FIRST_BLOCK.format(env=env, ext=ext) for ext in ("yaml", "csv"))
         first_blocks[env] = (read_yaml(root, block_path, restore(block_path))[env],
                              read_rows(root, csv_path, FIRST_BLOCK_COLUMNS, restore(csv_path)))
-    validation = {env: read_rows(root, path, BENCH_COLUMNS, run(path), plan.VALIDATION_SEEDS[env])
+    validation = {env: read_rows(root, path, VALIDATION_COLUMNS, run(path), plan.VALIDATION_SEEDS[env])
                   for env, path in ((env, plan.VALIDATION_CSV.format(env=env)) for env in plan.PPO_ENVS)}
     earlier = {}
     for env in plan.PPO_ENVS:
