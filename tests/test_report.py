@@ -238,13 +238,18 @@ def test_pass_counts_take_the_handouts_target_at_or_above_and_the_graders_thresh
     rows[0]["score"] = str(plan.GRADER_THRESHOLDS[env])  # 195: the handout's target, not above the grader's
     write_rows(path, rows)
     markdown, _ = built(logs_copy)
-    n = len(rows)
-    # One-sided 95% Clopper-Pearson bounds: (1 - p)^n = 0.05 for no failure, and SciPy's beta
-    # quantile for one.
+    n, scores = len(rows), [float(row["score"]) for row in rows]
+    at_target = sum(score >= plan.TARGETS[env] for score in scores)
+    above = sum(score > plan.GRADER_THRESHOLDS[env] for score in scores)
+    assert above == at_target - 1  # the seed set to 195 counts at the target only
+    # One-sided 95% Clopper-Pearson bounds: SciPy's beta quantile for k failures of n.
     from scipy.stats import beta
-    none_failed, one_failed = 1 - 0.05 ** (1 / n), beta.ppf(0.95, 2, n - 1)
-    assert (f"{n} of {n} seeds reach the handout's 195 (so a failure rate of at most {none_failed:.1%}, at 95% "
-            f"confidence); {n - 1} of {n} score above the grader's 195 (at most {one_failed:.1%})") in markdown
+
+    def bound(passed):
+        return beta.ppf(0.95, n - passed + 1, passed)
+
+    assert (f"{at_target} of {n} seeds reach the handout's 195 (so a failure rate of at most {bound(at_target):.1%}, "
+            f"at 95% confidence); {above} of {n} score above the grader's 195 (at most {bound(above):.1%})") in markdown
 
 
 def test_the_same_logs_give_the_same_files(logs_copy):
@@ -284,13 +289,17 @@ BENCH = "python " + plan.bench_command("LunarLander-v2")
 RANGE = plan.VALIDATION_SEEDS["LunarLander-v2"]
 SEED = parse_seeds(RANGE)[5]
 SWEEP = "answers/sweeps/Reacher-v4__vf_coef.csv"
+# cut_short takes the last cell off the committed log's last line.
+with open(os.path.join(HERE, VALIDATION)) as f:
+    VALIDATION_LINES = f.read().splitlines()
+LAST_LINE, HEADER_CELLS = len(VALIDATION_LINES), len(VALIDATION_LINES[0].split(","))
 
 
 @pytest.mark.parametrize("damage, message", [
     (lambda root: drop_file(root, VALIDATION), f"{VALIDATION} is missing; run `{BENCH}`"),
     (lambda root: drop_seed(root, VALIDATION, SEED), f"{VALIDATION} lacks seed {SEED} (of {RANGE}); run `{BENCH}`"),
     (lambda root: cut_short(root, VALIDATION),
-     f"{VALIDATION} is partial (line 21 has 11 cells where the header has 12)"),
+     f"{VALIDATION} is partial (line {LAST_LINE} has {HEADER_CELLS - 1} cells where the header has {HEADER_CELLS})"),
     (lambda root: drop_run(root, SWEEP, "0.5", 1),
      f"{SWEEP} lacks the run vf_coef=0.5 seed 1; "
      f"run `python {plan.sweep_command('Reacher-v4', 'vf_coef', plan.ONE_FACTOR_SWEEPS['vf_coef'])}`"),
