@@ -143,6 +143,15 @@ def near(a, b, tolerance):
     return a is not None and b is not None and a.shape == b.shape and max_error(a, b) <= tolerance
 
 
+def variant_hint(variants, otherwise):
+    """A job's hint: the mistake whose output (variants[case]: {mistake: array}) the submission's
+    first output matches, else `otherwise`."""
+    def hint(case, items):
+        return next((mistake for mistake, variant in variants[case].items()
+                     if near(items[0], variant, NPG_TOLERANCE)), otherwise)
+    return hint
+
+
 # --- npg_utils ---------------------------------------------------------------------------------
 
 def random_state(rng):
@@ -246,11 +255,8 @@ def prepare_fisher(ctx):
         descriptions.append(f"{len(lengths)} ragged trajectories (lengths {lengths}"
                             + (")" if lamb is None else f", lamb={lamb})"))
 
-    def hint(case, items):
-        for mistake, variant in variants[case].items():
-            if near(items[0], variant, NPG_TOLERANCE):
-                return mistake
-        return "is lamb * I added once, to the mean over trajectories of each trajectory's mean of g g^T?"
+    hint = variant_hint(variants, "is lamb * I added once, to the mean over trajectories of each "
+                                  "trajectory's mean of g g^T?")
     return npg_job("npg_utils.compute_fisher_matrix", cases, expected, descriptions, inputs, hint)
 
 
@@ -284,11 +290,8 @@ def prepare_value_gradient(ctx):
         variants.append(value_gradient_variants(grads, rewards))
         descriptions.append(f"{len(lengths)} ragged trajectories (lengths {lengths})")
 
-    def hint(case, items):
-        for mistake, variant in variants[case].items():
-            if near(items[0], variant, NPG_TOLERANCE):
-                return mistake
-        return "mean over trajectories of (1/H_i) sum_h g_h (reward-to-go_h - b), b = mean total reward"
+    hint = variant_hint(variants, "mean over trajectories of (1/H_i) sum_h g_h (reward-to-go_h - b), "
+                                  "b = mean total reward")
     return npg_job("npg_utils.compute_value_gradient", cases, expected, descriptions, inputs, hint)
 
 
